@@ -1,0 +1,100 @@
+"""The result of one simulation run: signals, a summary and an outcome.
+
+A ``RunResult`` is plain data (numpy arrays, floats, strings): picklable, written to and read from
+a run folder, and all that code downstream of the simulation ever sees. No Exudyn here.
+
+Timeseries channel names carry their unit (``_s``, ``_m``, ``_mps``, ``_mps2``, ``_rad``, ``_n``,
+``_nm``); ``time_s`` is the common time base, uniformly sampled. Channels a complete vehicle run
+provides:
+
+- ``time_s``; ``speed_mps`` (hull forward speed);
+- ``driver_ax_mps2``, ``driver_ay_mps2``, ``driver_az_mps2``; ``gunner_ax_mps2`` .. ``gunner_az_mps2``:
+  seat accelerations in the hull frame, gravity excluded;
+- ``hull_az_mps2`` (centre of mass, vertical, gravity excluded), ``pitch_rad``, ``roll_rad``;
+- ``travel_wheel1_m``: dynamic travel of the left first road wheel (paper's definition);
+- ``hull_lateral_m``, ``track_slip``, ``load_wheel{i}_{left|right}_n`` and
+  ``sprocket_torque_{left|right}_nm``.
+"""
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+OUTCOMES = ("completed", "failed", "not_passed")
+
+
+@dataclass
+class RunResult:
+    """One run: ``outcome`` in OUTCOMES, a human-readable ``reason`` (empty when completed),
+    ``timeseries`` (channel name -> 1-D array, all of one length) and ``summary`` (JSON-able)."""
+
+    outcome: str
+    reason: str = ""
+    timeseries: dict[str, np.ndarray] = field(default_factory=dict)
+    summary: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self):
+        if self.outcome not in OUTCOMES:
+            raise ValueError(f"outcome must be one of {OUTCOMES}, not {self.outcome!r}")
+
+    def write(self, directory: str | os.PathLike) -> None:
+        """Write ``timeseries.csv`` and ``summary.json`` into ``directory``, each atomically."""
+        d = Path(directory)
+        d.mkdir(parents=True, exist_ok=True)
+        summary = dict(self.summary, outcome=self.outcome, reason=self.reason)
+        if self.timeseries:
+            names = list(self.timeseries)
+            data = np.column_stack([np.asarray(self.timeseries[n], dtype=float) for n in names])
+            _atomic_write(d / "timeseries.csv",
+                          lambda f: np.savetxt(f, data, delimiter=",", header=",".join(names),
+                                               comments="", fmt="%.9g"))
+        _atomic_write(d / "summary.json",
+                      lambda f: f.write(json.dumps(_jsonable(summary), indent=2, sort_keys=True).encode()))
+
+    @classmethod
+    def read(cls, directory: str | os.PathLike) -> "RunResult":
+        """Read a run folder written by :meth:`write`."""
+        d = Path(directory)
+        summary = json.loads((d / "summary.json").read_text())
+        ts: dict[str, np.ndarray] = {}
+        csv = d / "timeseries.csv"
+        if csv.exists():
+            with open(csv) as f:
+                names = f.readline().strip().split(",")
+            data = np.loadtxt(csv, delimiter=",", skiprows=1, ndmin=2)
+            ts = {n: data[:, i].copy() for i, n in enumerate(names)}
+        return cls(outcome=summary.get("outcome", "failed"), reason=summary.get("reason", ""),
+                   timeseries=ts, summary=summary)
+
+
+def _jsonable(obj):
+    if isinstance(obj, dict):
+        return {str(k): _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, float) and not np.isfinite(obj):
+        return None
+    return obj
+
+
+def _atomic_write(path: Path, writer) -> None:
+    """Write through a temporary file in the same folder, then ``os.replace``: never half a file."""
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            writer(f)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
