@@ -1,0 +1,14 @@
+# yaml-language-server: $schema=../../schemas/run.schema.json
+kind: run
+name: wall_0p9_6kmh
+description: Vertical wall 0.9 m high at 6 km/h (the paper's passable case).
+vehicle: ../vehicles/reference.yaml
+terrain:
+  type: wall
+  height_m: 0.9
+  position_m: 12.0
+  length_m: 40.0
+speed_kmh: 6.0
+distance_m: 22.0
+settle_s: 1.0
+sample_rate_hz: 500.0

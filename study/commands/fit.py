@@ -1,0 +1,200 @@
+"""``run-study fit``: fit the three surrogates to columns of a study table and report their accuracy.
+
+    run-study fit TABLE.csv --inputs speed_kmh,gd_n0_m3 --outputs y1_driver_av_mps2,y3_travel_rms_m
+                  [--test TEST.csv] [--json] [--rel-rmse rmse_over_mean|mean_relative]
+                  [--predict POINTS.csv --model prsm|kriging|rbfnn|best --out PRED.csv]
+
+Rows whose ``outcome`` column (when there is one) is not ``completed`` are left out, and the
+number left out is said on stderr. Bad input raises :class:`study.errors.InputError` naming file,
+line, column and field (exit code 2).
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from study.errors import InputError, Problem
+from study.surrogates.selection import SURROGATE_NAMES, default_estimators, fit_all, min_training_points
+from study.surrogates.validation import REL_RMSE_FORMULAS
+
+COMPLETED = "completed"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the ``fit`` subcommand's arguments to ``parser``."""
+    parser.add_argument("table", help="study table (CSV with a header row)")
+    parser.add_argument("--inputs", required=True, help="comma-separated input columns, e.g. speed_kmh,gd_n0_m3")
+    parser.add_argument("--outputs", required=True, help="comma-separated response columns; one set of models each")
+    parser.add_argument("--test", help="held-out test table (same columns) for R^2 and RMSE")
+    parser.add_argument("--json", action="store_true",
+                        help="print {output: {model: metrics, 'best': name}} as JSON (null: not available or undefined)")
+    parser.add_argument("--rel-rmse", choices=sorted(REL_RMSE_FORMULAS), default="rmse_over_mean",
+                        help="relative-RMSE formula: " + "; ".join(f"{k} = {v}" for k, v in REL_RMSE_FORMULAS.items()))
+    parser.add_argument("--predict", help="CSV of points (input columns) to predict at")
+    parser.add_argument("--model", choices=(*SURROGATE_NAMES, "best"), help="model used with --predict (default: best)")
+    parser.add_argument("--out", help="where --predict writes its CSV")
+    parser.add_argument("--seed", type=int, default=0, help="seed of every random choice (default 0)")
+    parser.add_argument("--kfold", type=int, default=5, help="folds of the k-fold Q^2 (default 5)")
+    parser.add_argument("--kriging-restarts", type=int, default=10,
+                        help="random restarts of the Kriging likelihood optimiser (default 10)")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Fit, print the accuracy table (or JSON) and optionally write predictions. Returns 0."""
+    inputs = _names(args.inputs, "--inputs")
+    outputs = _names(args.outputs, "--outputs")
+    if set(inputs) & set(outputs):
+        raise InputError(f"columns both input and output: {sorted(set(inputs) & set(outputs))}")
+    if (args.predict is None) != (args.out is None):
+        raise InputError("--predict and --out go together")
+    if args.kfold < 2:
+        raise InputError(f"--kfold must be at least 2, not {args.kfold}")
+
+    train, excluded = read_table(args.table, inputs + outputs)
+    if excluded:
+        print(f"fit: excluded {excluded} row(s) of {args.table} whose outcome is not '{COMPLETED}'", file=sys.stderr)
+    needed = min_training_points(len(inputs), args.kfold)
+    if len(train) < needed:
+        raise InputError(Problem(args.table, 0, 0, "", f"too few rows: {len(train)} usable, fitting "
+                                                       f"{len(inputs)} input(s) with {args.kfold}-fold checks needs {needed}"))
+    test = read_table(args.test, inputs + outputs)[0] if args.test else None
+    X, X_test = train[:, :len(inputs)], None if test is None else test[:, :len(inputs)]
+
+    results = {}
+    for j, output in enumerate(outputs, start=len(inputs)):
+        y = train[:, j]
+        if np.ptp(y) == 0.0:
+            raise InputError(Problem(args.table, 0, 0, output, f"constant response ({y[0]!r} in every row): nothing to fit"))
+        try:
+            results[output] = fit_all(X, y, X_test, None if test is None else test[:, j], seed=args.seed,
+                                      estimators=default_estimators(args.seed, args.kriging_restarts),
+                                      kfold=args.kfold, rel_rmse_formula=args.rel_rmse)
+        except ValueError as error:
+            raise InputError(Problem(args.table, 0, 0, output, str(error))) from error
+
+    if args.json:
+        print(json.dumps({name: _summary(r) for name, r in results.items()}, indent=2, allow_nan=False))
+    else:
+        print(accuracy_table(results, args.rel_rmse, len(train), 0 if test is None else len(test), args.kfold))
+    if args.predict:
+        _write_predictions(args, inputs, results)
+    return 0
+
+
+def read_table(path: str, columns: list[str], keep_failed: bool = False) -> tuple[np.ndarray, int]:
+    """Read ``columns`` of a CSV file as floats ``(n_rows, len(columns))``, leaving out rows whose
+    ``outcome`` is not ``completed`` (unless ``keep_failed``); returns the array and how many were
+    left out. Missing file or column, a non-number, an empty cell or NaN raise ``InputError``."""
+    file = Path(path)
+    if not file.is_file():
+        raise InputError(Problem(path, 0, 0, "", "file not found"))
+    lines = file.read_text(encoding="utf-8-sig").splitlines()
+    if not lines or not lines[0].strip():
+        raise InputError(Problem(path, 1, 0, "", "empty file: a header row is needed"))
+    header = [h.strip() for h in next(csv.reader([lines[0]]))]
+    for name in columns:
+        if name not in header:
+            raise InputError(Problem(path, 1, 0, name, f"column missing; the header has {header}"))
+    positions = [header.index(name) for name in columns]
+    outcome_at = header.index("outcome") if "outcome" in header and not keep_failed else None
+    rows, excluded = [], 0
+    for line_number, line in enumerate(lines[1:], start=2):
+        if not line.strip():
+            continue
+        cells = next(csv.reader([line]))
+        if outcome_at is not None and _cell(cells, outcome_at).strip() != COMPLETED:
+            excluded += 1
+            continue
+        rows.append([_number(path, line_number, line, cells, at, name) for at, name in zip(positions, columns)])
+    return np.array(rows, dtype=float).reshape(len(rows), len(columns)), excluded
+
+
+def accuracy_table(results: dict, rel_rmse_formula: str, n_train: int, n_test: int, kfold: int) -> str:
+    """The accuracy of every model for every output, as aligned text."""
+    lines = [f"{n_train} training rows, {n_test} test rows; "
+             f"relative RMSE ({rel_rmse_formula}) = {REL_RMSE_FORMULAS[rel_rmse_formula]}"]
+    heading = f"  {'model':<8} {'R2 test':>9} {'relRMSE test':>12} {'RMSE test':>11} {'Q2 LOO':>9} {f'Q2 {kfold}-fold':>10}"
+    for output, result in results.items():
+        lines += ["", output, heading]
+        for name in SURROGATE_NAMES:
+            m = result[name]
+            lines.append(f"  {name:<8} {_fmt(m['r2']):>9} {_fmt(m['rel_rmse']):>12} {_fmt(m['rmse']):>11} "
+                         f"{_fmt(m['q2_loo']):>9} {_fmt(m['q2_kfold']):>10}")
+        lines.append(f"  best by {result['criterion']}: {result['best']}; "
+                     f"best by test RMSE: {result['best_by_test'] or '- (no test set)'}")
+    return "\n".join(lines)
+
+
+def _write_predictions(args, inputs: list[str], results: dict) -> None:
+    points = read_table(args.predict, inputs, keep_failed=True)[0]
+    columns, used = [points[:, i] for i in range(len(inputs))], {}
+    for output, result in results.items():
+        name = result["best"] if args.model in (None, "best") else args.model
+        mean, std = result["models"][name].predict(points, return_std=True)
+        columns += [mean, std]
+        used[output] = name
+    with open(args.out, "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(inputs + [c for o in results for c in (o, f"{o}_std")])
+        for row in zip(*columns):
+            writer.writerow(["" if math.isnan(v) else f"{v:.9g}" for v in row])
+    print(f"fit: wrote {len(points)} prediction(s) to {args.out} with "
+          + ", ".join(f"{o}: {n}" for o, n in used.items()), file=sys.stderr)
+
+
+def _summary(result: dict) -> dict:
+    summary = {name: _json_safe(result[name]) for name in SURROGATE_NAMES}
+    summary.update(best=result["best"], best_by_test=result["best_by_test"], criterion=result["criterion"])
+    return summary
+
+
+def _json_safe(value):
+    if isinstance(value, dict):
+        return {k: _json_safe(v) for k, v in value.items()}
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def _names(text: str, option: str) -> list[str]:
+    names = [n.strip() for n in text.split(",")]
+    if not all(names):
+        raise InputError(f"{option}: empty column name in {text!r}")
+    if len(set(names)) != len(names):
+        raise InputError(f"{option}: a column is named twice in {text!r}")
+    return names
+
+
+def _cell(cells: list[str], at: int) -> str:
+    return cells[at] if at < len(cells) else ""
+
+
+def _number(path: str, line_number: int, line: str, cells: list[str], at: int, name: str) -> float:
+    text = _cell(cells, at).strip()
+    try:
+        value = float(text)
+    except ValueError:
+        value = None
+    if value is None or not math.isfinite(value):
+        what = "empty cell" if not text else f"not a finite number: {text!r}"
+        raise InputError(Problem(path, line_number, _char_column(line, cells, at), name, what))
+    return value
+
+
+def _char_column(line: str, cells: list[str], at: int) -> int:
+    """1-based character column of cell ``at`` in an unquoted line; 0 (unknown) if quoted."""
+    if '"' in line:
+        return 0
+    return 1 + sum(len(c) + 1 for c in cells[:at])
+
+
+def _fmt(value) -> str:
+    if value is None:
+        return "-"
+    return "nan" if math.isnan(value) else f"{value:.4f}"

@@ -1,0 +1,94 @@
+"""``run-study run STUDY.yaml``: run a study (cached, resumable), write its tables, then fit and report.
+
+Every design point and test point of the study is one simulation, cached in ``OUT/runs/<key>/``:
+a second call, after Ctrl-C or a crash, reruns only the runs that did not finish. The tables
+``OUT/table.csv`` (training points, design order) and ``OUT/test.csv`` and the provenance
+``OUT/study.json`` are written at the end; then ``study.pipeline.after_study(OUT)`` fits the
+surrogates and writes the report, unless ``--no-report``.
+
+Runs execute in local worker processes (``--jobs N``, default one per core) or on Dask
+(``--dask tcp://HOST:PORT`` for a running scheduler whose workers see OUT at the same path,
+``--dask local:N`` for a local cluster of N workers). Exit codes: 0 the study finished (failed
+runs included, listed in the summary), 1 runtime failure, 2 bad input, 130 interrupted.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import signal
+import sys
+import traceback
+from pathlib import Path
+
+from study.errors import EXIT_OK, EXIT_RUNTIME, InputError
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("study", metavar="STUDY.yaml", help="study file (kind: study)")
+    parser.add_argument("--out", metavar="DIR", help="study folder (default: reports/<study name>)")
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument("--jobs", type=int, metavar="N", help="local worker processes (default: one per core)")
+    where.add_argument("--dask", metavar="ADDR|local:N",
+                       help="run on Dask: a scheduler address (tcp://HOST:PORT) or local:N workers")
+    parser.add_argument("--retry-failed", action="store_true", help="rerun the runs whose outcome was failed")
+    parser.add_argument("--force", action="store_true", help="rerun every run, ignoring the cache")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("--no-report", action="store_true", help="write the tables only; no fitting, no report")
+
+
+def run(args: argparse.Namespace) -> int:
+    from study.config.loader import load_study
+    from study.execution.executors import parse_dask_address
+    from study.execution.runner import StudyRunError, run_study
+
+    if args.jobs is not None and args.jobs < 1:
+        raise InputError(f"--jobs must be at least 1, not {args.jobs}")
+    if args.dask is not None:
+        try:
+            parse_dask_address(args.dask)
+        except ValueError as exc:
+            raise InputError(f"--dask: {exc}") from None
+    loaded = load_study(args.study)
+    out = Path(args.out) if args.out else Path("reports") / loaded.study.name
+    previous = signal.signal(signal.SIGTERM, _interrupt)  # a batch system's stop: like Ctrl-C
+    try:
+        summary = run_study(loaded, out, executor="dask" if args.dask else "processes", jobs=args.jobs,
+                            dask_address=args.dask, retry_failed=args.retry_failed, force=args.force,
+                            progress=not args.quiet)
+    except StudyRunError as exc:
+        print(f"run-study run: {exc}", file=sys.stderr)
+        return EXIT_RUNTIME
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    print(f"study {loaded.study.name}: {summary.text()}")
+    if args.no_report:
+        return EXIT_OK
+    return _after_study(out)
+
+
+def _after_study(study_dir: Path) -> int:
+    """Call ``study.pipeline.after_study(study_dir)`` when it exists (fitting and report)."""
+    try:
+        pipeline = importlib.import_module("study.pipeline")
+    except ModuleNotFoundError as exc:
+        if exc.name != "study.pipeline":
+            raise
+        pipeline = None
+    after_study = getattr(pipeline, "after_study", None)
+    if after_study is None:
+        print("no fitting or report step is installed yet (study.pipeline.after_study); tables only")
+        return EXIT_OK
+    try:
+        after_study(study_dir)
+    except InputError:
+        raise
+    except Exception:
+        traceback.print_exc()
+        print(f"run-study run: the study finished (tables in {study_dir}) but fitting or reporting failed",
+              file=sys.stderr)
+        return EXIT_RUNTIME
+    return EXIT_OK
+
+
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt

@@ -1,0 +1,43 @@
+"""``run-study simulate SCENARIO --out DIR``: one run of the full model.
+
+Writes ``DIR/timeseries.csv`` (``time_s`` and channels with the unit in the name) and
+``DIR/summary.json`` (model size, solver settings, wall time, real-time factor, outcome, reason).
+A run that diverges or gets stuck is written with its outcome and reason: exit code 1 for
+``failed``, 0 for ``completed`` and ``not_passed`` (a vehicle that does not pass is a result).
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from study.config.loader import load_run_scenario
+from study.errors import EXIT_OK, EXIT_RUNTIME
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("scenario", metavar="SCENARIO", help="run scenario YAML (kind: run)")
+    parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    parser.add_argument("--duration-s", type=float, metavar="S",
+                        help="override the driving time after settling [s] (positive)")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def run(args: argparse.Namespace) -> int:
+    scenario = load_run_scenario(args.scenario)
+    if args.duration_s is not None:
+        if args.duration_s <= 0:
+            from study.errors import InputError, Problem
+            raise InputError(Problem("--duration-s", 0, 0, "duration_s", f"must be positive (got {args.duration_s})"))
+        scenario = scenario.model_copy(update={"duration_s": args.duration_s, "distance_m": None})
+    from study.simulate import simulate  # imports Exudyn: only when a simulation is asked for
+
+    result = simulate(scenario, progress=not args.quiet and sys.stderr.isatty())
+    result.write(Path(args.out))
+    s = result.summary
+    print(f"{scenario.name}: {result.outcome}" + (f" ({result.reason})" if result.reason else ""))
+    for key in ("bodies", "coordinates", "simulated_time_s", "wall_time_s", "real_time_factor"):
+        if key in s:
+            print(f"  {key}: {s[key]}")
+    print(f"  written: {Path(args.out) / 'timeseries.csv'}, {Path(args.out) / 'summary.json'}")
+    return EXIT_RUNTIME if result.outcome == "failed" else EXIT_OK

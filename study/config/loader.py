@@ -1,0 +1,326 @@
+"""Load scenario files safely, validate them, and report every problem as ``file:line:col: field: message``.
+
+YAML is read with ruamel.yaml's round-trip parser, which keeps the line and column of every key,
+and constructs only plain mappings, sequences and scalars: a tagged node (``!!python/object`` and
+the like) is rejected, so no object is ever built from data.
+"""
+from __future__ import annotations
+
+import copy
+import difflib
+import typing
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Iterable
+
+from pydantic import BaseModel, ValidationError
+from ruamel.yaml import YAML
+from ruamel.yaml.comments import CommentedMap, CommentedSeq
+from ruamel.yaml.error import MarkedYAMLError
+
+from study.config.scenario import RunScenario, RunScenarioFile, semantic_problems
+from study.config.study_file import StudyFile
+from study.config.vehicle import VehicleSpec
+from study.errors import InputError, Problem
+
+FILE_KINDS = {"run": RunScenarioFile, "study": StudyFile, "vehicle": VehicleSpec}
+
+
+@dataclass
+class SourceDoc:
+    """A parsed YAML file: its path, the round-trip data (with positions) and plain data."""
+
+    path: Path
+    node: Any
+
+    @property
+    def data(self) -> Any:
+        return _plain(self.node)
+
+    def locate(self, loc: Iterable[Any]) -> tuple[int, int]:
+        """1-based (line, col) of the deepest part of ``loc`` present in the file ((1, 1) if none).
+
+        Elements of ``loc`` that are not keys of the file (pydantic's union tags such as
+        ``'trench'`` in ``('terrain', 'trench', 'width_m')``) are skipped.
+        """
+        node, pos = self.node, (0, 0)
+        for part in loc:
+            if isinstance(node, CommentedMap) and part in node:
+                pos = node.lc.key(part)
+                node = node[part]
+            elif isinstance(node, CommentedSeq) and isinstance(part, int) and 0 <= part < len(node):
+                pos = node.lc.item(part)
+                node = node[part]
+        return pos[0] + 1, pos[1] + 1
+
+    def problem(self, field: str, message: str) -> Problem:
+        """A problem at a dotted field path (``"terrain.width_m"``)."""
+        loc = [int(p) if p.isdigit() else p for p in field.split(".")] if field else []
+        line, col = self.locate(loc)
+        return Problem(str(self.path), line, col, field, message)
+
+
+def read_yaml(path: str | Path) -> SourceDoc:
+    """Parse a YAML file; a missing file, a syntax error or a tag is an :class:`InputError`."""
+    p = Path(path)
+    if not p.is_file():
+        raise InputError(Problem(str(p), 0, 0, "", "file not found"))
+    yaml = YAML(typ="rt", pure=True)
+    try:
+        node = yaml.load(p.read_text(encoding="utf-8"))
+    except MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        line, col = (mark.line + 1, mark.column + 1) if mark else (0, 0)
+        raise InputError(Problem(str(p), line, col, "", f"YAML syntax error: {exc.problem or exc}")) from None
+    except UnicodeDecodeError as exc:
+        raise InputError(Problem(str(p), 0, 0, "", f"not a UTF-8 text file ({exc.reason})")) from None
+    doc = SourceDoc(p, node)
+    tagged = list(_tagged_nodes(node, ()))
+    if tagged:
+        raise InputError([doc.problem(".".join(map(str, loc)), f"YAML tag {tag!r} is not allowed (plain data only)")
+                          for loc, tag in tagged])
+    if not isinstance(node, CommentedMap):
+        raise InputError(Problem(str(p), 1, 1, "", "expected a mapping of keys at the top level"))
+    return doc
+
+
+def validate(model: type[BaseModel], doc: SourceDoc, data: Any | None = None) -> BaseModel:
+    """Validate ``data`` (default: the whole file) against ``model``; every error becomes a Problem."""
+    try:
+        return model.model_validate(doc.data if data is None else data)
+    except ValidationError as exc:
+        raise InputError([_problem_from_error(model, doc, err) for err in exc.errors()]) from None
+
+
+def file_kind(doc: SourceDoc) -> str:
+    """The kind of a scenario file: its ``kind`` key, else ``vehicle`` when it has no ``kind``."""
+    kind = doc.node.get("kind", "vehicle")
+    if kind not in FILE_KINDS:
+        raise InputError(doc.problem("kind", f"unknown file kind {kind!r}; expected one of {', '.join(FILE_KINDS)}"))
+    return kind
+
+
+def load_vehicle(path: str | Path) -> VehicleSpec:
+    """Load and validate a vehicle file."""
+    doc = read_yaml(path)
+    return validate(VehicleSpec, doc)
+
+
+def load_run_file(path: str | Path) -> tuple[RunScenarioFile, SourceDoc]:
+    """Load and validate a run scenario file without resolving its vehicle."""
+    doc = read_yaml(path)
+    return validate(RunScenarioFile, doc), doc
+
+
+def resolve_run(run_file: RunScenarioFile, doc: SourceDoc, overrides: dict[str, Any] | None = None) -> RunScenario:
+    """Resolve a run file: load its vehicle (path relative to the file), apply dotted-path overrides."""
+    vehicle_path = (doc.path.parent / run_file.vehicle)
+    if not vehicle_path.is_file():
+        raise InputError(doc.problem("vehicle", f"vehicle file not found: {vehicle_path}"))
+    vehicle = load_vehicle(vehicle_path)
+    data = run_file.model_dump(exclude={"vehicle"}, exclude_unset=False)
+    for dotted, value in (overrides or {}).items():
+        set_dotted(data, dotted, value)
+    data["vehicle"] = vehicle.model_dump()
+    try:
+        run = RunScenario.model_validate(data)
+    except ValidationError as exc:
+        problems = []
+        for err in exc.errors():
+            field = ".".join(str(p) for p in err["loc"])
+            problems.append(doc.problem(field, f"{err['msg']} (after overrides {overrides or {}})"))
+        raise InputError(problems) from None
+    problems = [doc.problem(field, message + (f" (after overrides {overrides})" if overrides else ""))
+                for field, message in semantic_problems(run)]
+    if problems:
+        raise InputError(problems)
+    return run
+
+
+def load_run_scenario(path: str | Path) -> RunScenario:
+    """Load, validate and resolve a run scenario file."""
+    run_file, doc = load_run_file(path)
+    return resolve_run(run_file, doc)
+
+
+@dataclass
+class LoadedStudy:
+    """A validated study file with its base run scenario, ready to make runs from design points."""
+
+    study: StudyFile
+    doc: SourceDoc
+    base: RunScenarioFile
+    base_doc: SourceDoc
+
+    def scenario_for(self, point: dict[str, float]) -> RunScenario:
+        """The run scenario of one design point (``{variable name: value}``)."""
+        by_name = {v.name: v.path for v in self.study.variables}
+        return resolve_run(self.base, self.base_doc, {by_name[k]: float(v) for k, v in point.items()})
+
+
+def load_study(path: str | Path) -> LoadedStudy:
+    """Load a study file and its base run scenario; check that every variable path exists in it."""
+    doc = read_yaml(path)
+    study = validate(StudyFile, doc)
+    base_path = doc.path.parent / study.base
+    if not base_path.is_file():
+        raise InputError(doc.problem("base", f"base run scenario not found: {base_path}"))
+    base, base_doc = load_run_file(base_path)
+    loaded = LoadedStudy(study, doc, base, base_doc)
+    base_data = base.model_dump()
+    problems = []
+    for i, var in enumerate(study.variables):
+        try:
+            get_dotted(base_data, var.path)
+        except KeyError:
+            problems.append(doc.problem(f"variables.{i}.path",
+                                        f"{var.path!r} is not a field of the base scenario {base_path.name}"))
+    if problems:
+        raise InputError(problems)
+    # resolve the corners of the design space once: a bad range (a negative speed, a width the
+    # terrain model refuses) is reported now, at the variable, not in the middle of a study
+    for i, var in enumerate(study.variables):
+        for bound in ("min", "max"):
+            try:
+                loaded.scenario_for({var.name: getattr(var, bound)})
+            except InputError as exc:
+                problems.append(doc.problem(f"variables.{i}.{bound}",
+                                            f"value {getattr(var, bound)} gives an invalid run: "
+                                            + "; ".join(p.message for p in exc.problems)))
+    if problems:
+        raise InputError(problems)
+    return loaded
+
+
+def validate_file(path: str | Path) -> str:
+    """Validate any scenario file by its kind, resolving references; return the kind."""
+    doc = read_yaml(path)
+    kind = file_kind(doc)
+    if kind == "run":
+        resolve_run(validate(RunScenarioFile, doc), doc)
+    elif kind == "study":
+        load_study(path)
+    else:
+        validate(VehicleSpec, doc)
+    return kind
+
+
+def get_dotted(data: dict, dotted: str) -> Any:
+    node = data
+    for part in dotted.split("."):
+        if not isinstance(node, dict) or part not in node:
+            raise KeyError(dotted)
+        node = node[part]
+    return node
+
+
+def set_dotted(data: dict, dotted: str, value: Any) -> None:
+    parts = dotted.split(".")
+    node = data
+    for part in parts[:-1]:
+        node = node.setdefault(part, {})
+    node[parts[-1]] = value
+
+
+def _plain(node: Any) -> Any:
+    if isinstance(node, dict):
+        return {str(k): _plain(v) for k, v in node.items()}
+    if isinstance(node, list):
+        return [_plain(v) for v in node]
+    return copy.copy(node)
+
+
+def _tagged_nodes(node: Any, loc: tuple):
+    tag = getattr(node, "tag", None)
+    tag_value = getattr(tag, "value", tag) if tag is not None else None
+    if tag_value and isinstance(tag_value, str) and tag_value.startswith("!") and not tag_value.startswith("tag:yaml.org,2002:"):
+        yield loc, tag_value
+    if isinstance(node, dict):
+        for k, v in node.items():
+            yield from _tagged_nodes(v, loc + (k,))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            yield from _tagged_nodes(v, loc + (i,))
+
+
+def _problem_from_error(model: type[BaseModel], doc: SourceDoc, err: dict) -> Problem:
+    loc = tuple(err["loc"])
+    line, col = doc.locate(loc)
+    keys = [p for p in loc if _is_key_path(doc.node, loc, p)]
+    field = ".".join(str(p) for p in keys) or ".".join(str(p) for p in loc)
+    message = err["msg"]
+    if err["type"] == "extra_forbidden":
+        name = str(loc[-1])
+        allowed = _fields_at(model, loc[:-1])
+        guess = difflib.get_close_matches(name, allowed, n=1, cutoff=0.6)
+        message = f"unknown key {name!r}" + (f"; did you mean {guess[0]!r}?" if guess else
+                                             f"; allowed keys: {', '.join(sorted(allowed))}")
+    elif err["type"] == "missing":
+        message = "required field is missing"
+    elif "input" in err and not isinstance(err["input"], (dict, list)):
+        message = f"{message} (got {err['input']!r})"
+    return Problem(str(doc.path), line, col, field, message)
+
+
+def _is_key_path(root: Any, loc: tuple, part: Any) -> bool:
+    """True when ``part`` is a real key/index on the way down ``loc`` (not a union tag)."""
+    node = root
+    for p in loc:
+        if isinstance(node, CommentedMap) and p in node:
+            if p is part:
+                return True
+            node = node[p]
+        elif isinstance(node, CommentedSeq) and isinstance(p, int) and 0 <= p < len(node):
+            if p is part:
+                return True
+            node = node[p]
+        elif p is part:
+            return p == loc[-1]  # a missing or unknown final key is still a field name
+    return False
+
+
+def _fields_at(model: Any, loc: tuple) -> list[str]:
+    """Field names of the (nested) model reached by ``loc``; union tags select the member."""
+    current = model
+    for part in loc:
+        if isinstance(part, int):
+            continue
+        member = _union_member(current, part)
+        if member is not None:
+            current = member
+            continue
+        fields = getattr(current, "model_fields", {})
+        if part not in fields:
+            return []
+        current = _model_type(fields[part].annotation)
+    return list(getattr(current, "model_fields", {}))
+
+
+def _model_type(annotation: Any) -> Any:
+    """The model class inside Optional[...] / list[...] / Annotated[...]; a Union is returned as is."""
+    origin = typing.get_origin(annotation)
+    if origin is typing.Annotated:
+        return _model_type(typing.get_args(annotation)[0])
+    if origin in (list, tuple, dict):
+        args = typing.get_args(annotation)
+        return _model_type(args[-1]) if args else annotation
+    if origin is typing.Union:
+        args = [a for a in typing.get_args(annotation) if a is not type(None)]
+        models = [_model_type(a) for a in args]
+        models = [m for m in models if isinstance(m, type) and issubclass(m, BaseModel)]
+        if len(models) == 1:
+            return models[0]
+        return annotation
+    return annotation
+
+
+def _union_member(current: Any, tag: Any) -> Any:
+    if typing.get_origin(current) is not typing.Union:
+        return None
+    for member in typing.get_args(current):
+        member = _model_type(member)
+        fields = getattr(member, "model_fields", {})
+        type_field = fields.get("type")
+        if type_field is not None and type_field.default == tag:
+            return member
+    return None

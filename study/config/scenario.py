@@ -1,0 +1,88 @@
+"""Run scenario: one simulation of one vehicle on one terrain at one speed.
+
+Two forms share every field but ``vehicle``:
+
+- :class:`RunScenarioFile` is what the YAML file holds (``vehicle`` is a path, relative to the
+  scenario file);
+- :class:`RunScenario` is the resolved run that the simulation takes (``vehicle`` is the
+  loaded :class:`~study.config.vehicle.VehicleSpec`). It is plain data: picklable, and its
+  canonical JSON is the run's cache key.
+"""
+from __future__ import annotations
+
+from typing import Literal, Optional
+
+from pydantic import Field, model_validator
+
+from study.config.base import StrictModel
+from study.config.solver import SolverSettings
+from study.config.terrain import TerrainSpec
+from study.config.vehicle import VehicleSpec
+
+
+class _RunFields(StrictModel):
+    kind: Literal["run"] = Field("run", description="File kind marker: 'run'.")
+    name: str = Field("run", description="Short name of the run (used in reports and folder names).")
+    description: str = Field("", description="Free text.")
+    terrain: TerrainSpec = Field(..., description="Ground the vehicle drives on (see the terrain types).")
+    speed_kmh: float = Field(..., gt=0, le=120, description="Target hull forward speed [km/h].")
+    duration_s: Optional[float] = Field(
+        None, gt=0, description="Simulated driving time after settling [s]. Give this or distance_m.")
+    distance_m: Optional[float] = Field(
+        None, gt=0, description="Driving distance after settling [s = distance_m / speed]. Give this or duration_s.")
+    settle_s: float = Field(1.0, ge=0, description="Settling time at standstill before driving [s].")
+    sample_rate_hz: float = Field(500.0, ge=250, description="Output sample rate of the signals [Hz].")
+    solver: SolverSettings = Field(default_factory=SolverSettings, description="Solver settings (overrides).")
+
+    @model_validator(mode="after")
+    def _duration_or_distance(self):
+        if self.duration_s is None and self.distance_m is None:
+            raise ValueError("give duration_s or distance_m")
+        if self.duration_s is not None and self.distance_m is not None:
+            raise ValueError("give duration_s or distance_m, not both")
+        return self
+
+    @property
+    def drive_time_s(self) -> float:
+        """Simulated driving time after settling [s]."""
+        if self.duration_s is not None:
+            return float(self.duration_s)
+        return float(self.distance_m) / (self.speed_kmh / 3.6)
+
+    @property
+    def speed_mps(self) -> float:
+        """Target speed [m/s]."""
+        return self.speed_kmh / 3.6
+
+
+#: Length a run needs beyond the distance the hull centre of mass drives: the vehicle's front half
+#: (about 4 m for a 40 t vehicle) plus a stopping margin [m].
+ROAD_MARGIN_M = 10.0
+
+
+def semantic_problems(run: _RunFields) -> list[tuple[str, str]]:
+    """Checks across fields, as (dotted field, message): e.g. a road shorter than the run."""
+    problems = []
+    needed = run.speed_mps * run.drive_time_s + ROAD_MARGIN_M
+    if run.terrain.length_m < needed:
+        problems.append(("terrain.length_m",
+                         f"road of {run.terrain.length_m:g} m is shorter than the run needs: "
+                         f"{run.speed_kmh:g} km/h for {run.drive_time_s:g} s is "
+                         f"{run.speed_mps * run.drive_time_s:.1f} m, plus {ROAD_MARGIN_M:g} m margin"))
+    position = getattr(run.terrain, "position_m", None)
+    if position is not None and position >= run.terrain.length_m:
+        problems.append(("terrain.position_m",
+                         f"obstacle at {position:g} m lies beyond the end of the road ({run.terrain.length_m:g} m)"))
+    return problems
+
+
+class RunScenarioFile(_RunFields):
+    """A run scenario YAML file (``kind: run``)."""
+
+    vehicle: str = Field(..., description="Path of the vehicle file, relative to this file.")
+
+
+class RunScenario(_RunFields):
+    """A resolved run: the vehicle file loaded. What :func:`study.simulate.simulate` takes."""
+
+    vehicle: VehicleSpec

@@ -1,0 +1,27 @@
+"""Solver settings of a run (``solver:`` block): integrator, step, threads, contact search, limits."""
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field
+
+from study.config.base import StrictModel
+
+
+class SolverSettings(StrictModel):
+    """Integrator and contact settings; the defaults are the tested, stable configuration."""
+
+    integrator: Literal["rk44", "rk33", "dopri5"] = Field(
+        "rk44", description="Explicit time integrator (Lie-group rigid bodies): 'rk44' (tested), 'rk33', 'dopri5' (adaptive).")
+    step_size_s: float = Field(5e-4, gt=0, le=2e-3, description="Time step (initial step for dopri5) [s].")
+    threads: int = Field(1, ge=1, le=16, description="Solver threads (Exudyn task manager) [-].")
+    contact_cell_size_m: float = Field(0.5, gt=0, description="Edge length of the contact search tree cells [m].")
+    friction_regularisation_mps: float = Field(
+        0.1, gt=0, description="Velocity below which Coulomb friction is linearly regularised [m/s].")
+    penetration_limit_m: float = Field(
+        0.05, gt=0, description="Pad penetration into the ground beyond which the run fails [m].")
+    stuck_speed_fraction: float = Field(
+        0.2, gt=0, lt=1, description="Hull speed below this fraction of the target counts as stuck [-].")
+    stuck_time_s: float = Field(2.0, gt=0, description="Time below the stuck speed after which the run ends 'not_passed' [s].")
+    tip_limit_deg: float = Field(45.0, gt=0, description="Roll or pitch beyond which the vehicle counts as tipped [deg].")
+    check_interval_s: float = Field(0.02, gt=0, description="Interval of the failure checks [s].")

@@ -1,0 +1,398 @@
+"""Run a study: every design point and test point becomes a cached run; then the tables.
+
+Study folder (``out_dir``)::
+
+    runs/<key>/     one folder per run (see study.execution.cache)
+    table.csv       the training points, in design order
+    test.csv        the test points, in their drawn order
+    study.json      provenance: the study, its source files, seeds, versions, run counts, status
+
+Both tables have the columns ``point`` (1-based row number), the design variables in study order
+(their units in their names), the responses :data:`TABLE_RESPONSES` (empty when not computed),
+``outcome`` (completed | failed | not_passed), ``reason``, ``wall_time_s`` (the run's time in its
+worker [s]) and ``run_key`` (the run's folder name under ``runs/``). Numbers are written with
+``repr`` (shortest exact form), so the same study gives byte-identical tables.
+
+Responses are computed for completed runs only, except that a ``not_passed`` run (the vehicle did
+not cross the obstacle) keeps its shock peak ``y5_shock_peak_mps2`` up to the failure. A failed
+run never has a response.
+
+Runs are submitted longest simulated time first (so the study ends sooner); the tables keep
+design order. Only this process (the driver) writes the tables and ``study.json``; workers write
+their own run folders.
+"""
+from __future__ import annotations
+
+import csv
+import hashlib
+import io
+import logging
+import math
+import platform
+import sys
+import time
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from datetime import datetime, timezone
+from importlib import metadata
+from pathlib import Path
+from typing import Any, Callable, Iterator, Protocol
+
+from study import MODEL_VERSION, __version__
+from study.config.scenario import RunScenario
+from study.config.study_file import RESPONSE_NAMES, StudyFile
+from study.doe import make_design, make_test_points
+from study.execution.cache import (LOG_FILE, SCENARIO_FILE, clear_record, needs_run, read_record, run_folder,
+                                   run_key, write_json, write_record, write_text)
+from study.execution.executors import ExecutorLost, Task, make_backend, run_tasks
+from study.results import OUTCOMES, RunResult
+
+TABLE_FILE = "table.csv"
+TEST_FILE = "test.csv"
+STUDY_JSON = "study.json"
+RUNS_DIR = "runs"
+
+#: Response columns of the tables, in order.
+TABLE_RESPONSES = RESPONSE_NAMES
+#: The response a not_passed run keeps.
+SHOCK_RESPONSE = "y5_shock_peak_mps2"
+
+#: Distributions whose versions study.json records (absent ones as null).
+RECORDED_PACKAGES = ("numpy", "scipy", "exudyn", "scikit-learn", "pydantic", "dask", "distributed")
+
+SimulateFn = Callable[..., RunResult]
+ResponsesFn = Callable[[dict, dict], dict]
+
+
+class StudyRunError(RuntimeError):
+    """The study could not run (simulation or metrics missing, executor lost). Exit code 1."""
+
+    exit_code = 1
+
+
+class StudySource(Protocol):
+    """What :func:`run_study` needs of a study: :class:`~study.config.loader.LoadedStudy` or any
+    object with these two members. Optional ``doc.path`` and ``base_doc.path`` (the study file and
+    its base run file) are recorded in study.json with their sha256."""
+
+    study: StudyFile
+
+    def scenario_for(self, point: dict[str, float]) -> RunScenario: ...
+
+
+@dataclass
+class StudyRunSummary:
+    """What a study run did. Counts are over table rows (training + test points)."""
+
+    study_dir: Path
+    training: int
+    test: int
+    computed: int
+    cached: int
+    outcomes: dict[str, int]
+    failures: list[str] = field(default_factory=list)
+    wall_time_s: float = 0.0
+
+    def text(self) -> str:
+        counts = ", ".join(f"{self.outcomes.get(o, 0)} {o}" for o in OUTCOMES)
+        lines = [f"{self.training} training + {self.test} test points: {counts}; "
+                 f"{self.computed} runs computed, {self.cached} from cache, {self.wall_time_s:.1f} s",
+                 f"tables: {self.study_dir / TABLE_FILE}, {self.study_dir / TEST_FILE}"]
+        lines += [f"  {line}" for line in self.failures]
+        return "\n".join(lines)
+
+
+@dataclass
+class _Run:
+    key: str
+    folder: Path
+    scenario: RunScenario
+
+
+def run_study(loaded: StudySource, out_dir: str | Path, executor: str = "processes", jobs: int | None = None,
+              dask_address: str | None = None, simulate_fn: SimulateFn | None = None,
+              responses_fn: ResponsesFn | None = None, retry_failed: bool = False, force: bool = False,
+              progress: bool = True) -> StudyRunSummary:
+    """Run every point of ``loaded.study`` not yet finished in ``out_dir``, then write the tables.
+
+    ``executor``: ``serial``, ``processes`` (``jobs`` workers, default one per core) or ``dask``
+    (``dask_address``: ``tcp://HOST:PORT`` or ``local:N``). ``simulate_fn(scenario, progress=False,
+    log=logger) -> RunResult`` defaults to :func:`study.simulate.simulate`; ``responses_fn(timeseries,
+    evaluation) -> {name: value}`` to :func:`metrics_responses`. Both must be module-level
+    functions (they are pickled by name). ``retry_failed`` reruns failed runs, ``force`` every run.
+    ``progress``: a progress bar on a terminal.
+
+    Raises :class:`~study.errors.InputError` for a point giving an invalid scenario (before any
+    run), ``ValueError`` for bad executor arguments, :class:`StudyRunError` when the study cannot
+    run; KeyboardInterrupt stops the workers, keeps every finished run and propagates.
+    """
+    started = time.time()
+    study = loaded.study
+    out = Path(out_dir)
+    backend = make_backend(executor, jobs, dask_address)
+    simulate_fn = simulate_fn or _default_simulate()
+    responses_fn = responses_fn or _default_responses()
+    evaluation = {"start_s": float(study.report.evaluation_start_s)}
+
+    training = make_design(study)
+    test = make_test_points(study, training)
+    runs: dict[str, _Run] = {}
+    keys = {}
+    for table, points in (("training", training), ("test", test)):
+        keys[table] = [_plan(loaded.scenario_for(p), evaluation, out / RUNS_DIR, runs) for p in points]
+    records = {key: read_record(run.folder, key) for key, run in runs.items()}
+    todo = [run for run in runs.values() if needs_run(records[run.key], retry_failed, force)]
+    todo.sort(key=lambda run: -(run.scenario.settle_s + run.scenario.drive_time_s))
+    computed = {run.key for run in todo}
+
+    provenance = _provenance(loaded, evaluation, started)
+    write_json(out / STUDY_JSON, dict(provenance, status="running", executor=backend.describe()))
+    tasks = [Task(run.key, execute_run, (run.scenario, run.key, str(run.folder), evaluation, simulate_fn,
+                                         responses_fn)) for run in todo]
+    with _Progress(study.name, len(runs), records, computed, enabled=progress) as bar:
+        def on_result(task: Task, record: dict | None, error: str | None) -> None:
+            run = runs[task.id]
+            if error is not None or read_record(run.folder, run.key) is None:
+                record = record or _failure_record(run.key, error)
+                _save_record(run, record)  # died worker, or a worker without the shared folder
+            records[run.key] = record
+            bar.update(record)
+
+        try:
+            run_tasks(backend, tasks, on_result)
+        except KeyboardInterrupt:
+            write_json(out / STUDY_JSON, dict(provenance, status="interrupted", executor=backend.describe(),
+                                              runs=_run_counts(keys, records, computed)))
+            raise
+        except ExecutorLost as exc:
+            raise StudyRunError(str(exc)) from exc
+
+    write_text(out / TABLE_FILE, _table_text(study, training, keys["training"], records))
+    write_text(out / TEST_FILE, _table_text(study, test, keys["test"], records))
+    counts = _run_counts(keys, records, computed)
+    write_json(out / STUDY_JSON, dict(provenance, status="finished", runs=counts, executor=backend.describe(),
+                                      finished_utc=_utc_now(), wall_time_s=round(time.time() - started, 3)))
+    outcomes = {o: counts["training"][o] + counts["test"][o] for o in OUTCOMES}
+    return StudyRunSummary(out, len(training), len(test), len(computed), len(runs) - len(computed),
+                           outcomes, _failure_lines(keys, records), time.time() - started)
+
+
+def execute_run(scenario: RunScenario, key: str, folder: str, evaluation: dict,
+                simulate_fn: SimulateFn, responses_fn: ResponsesFn) -> dict:
+    """Simulate one run in this (worker) process, write its folder and return its record.
+
+    The worker function of every executor: plain picklable arguments, a small JSON-able return
+    (the ``responses.json`` record, see :mod:`study.execution.cache`). An exception from the
+    simulation or the response evaluation is a failed run, not an error; KeyboardInterrupt leaves
+    the run unfinished (no record).
+    """
+    path = Path(folder)
+    path.mkdir(parents=True, exist_ok=True)
+    clear_record(path)
+    write_json(path / SCENARIO_FILE, scenario.model_dump(mode="json"))
+    start = time.perf_counter()
+    with _run_log(path / LOG_FILE) as log:
+        log.info("run %s: %s terrain at %s km/h, model %s", key[:16], scenario.terrain.type,
+                 scenario.speed_kmh, MODEL_VERSION)
+        try:
+            result = simulate_fn(scenario, progress=False, log=log)
+        except Exception as exc:
+            log.exception("the simulation raised")
+            result = RunResult("failed", reason=f"simulation raised {type(exc).__name__}: {exc}")
+        outcome, reason, responses = _evaluate(result, evaluation, responses_fn, log)
+        result.write(path)
+        record = _record(key, outcome, reason, responses, time.perf_counter() - start)
+        write_record(path, record)
+        log.info("finished: %s %s", outcome, reason)
+    return record
+
+
+def metrics_responses(timeseries: dict, evaluation: dict) -> dict[str, float]:
+    """The default response function: ``compute_responses(timeseries, ResponseSettings(**evaluation))``
+    of :mod:`study.metrics.indices`."""
+    from study.metrics.indices import ResponseSettings, compute_responses
+
+    return compute_responses(timeseries, ResponseSettings(**evaluation))
+
+
+def _default_simulate() -> SimulateFn:
+    try:
+        from study.simulate import simulate
+    except ImportError as exc:
+        raise StudyRunError(f"the simulation is not available (study.simulate: {exc})") from exc
+    return simulate
+
+
+def _default_responses() -> ResponsesFn:
+    try:
+        import study.metrics.indices  # noqa: F401  (checked here, used in the workers)
+    except ImportError as exc:
+        raise StudyRunError(f"the ride and shock indices are not available (study.metrics.indices: {exc})") from exc
+    return metrics_responses
+
+
+def _plan(scenario: RunScenario, evaluation: dict, runs_root: Path, runs: dict[str, _Run]) -> str:
+    """Add the run of ``scenario`` to ``runs`` (once per key); return its key."""
+    key = run_key(scenario.model_dump(mode="json"), evaluation)
+    runs.setdefault(key, _Run(key, run_folder(runs_root, key), scenario))
+    return key
+
+
+def _evaluate(result: RunResult, evaluation: dict, responses_fn: ResponsesFn,
+              log: logging.Logger) -> tuple[str, str, dict[str, float]]:
+    """(outcome, reason, responses) of a simulation result; only finite numbers are kept."""
+    if result.outcome == "failed":
+        return "failed", result.reason, {}
+    try:
+        values = responses_fn(result.timeseries, evaluation)
+    except Exception as exc:
+        log.exception("the response evaluation raised")
+        why = f"response evaluation raised {type(exc).__name__}: {exc}"
+        if result.outcome == "completed":
+            return "failed", why, {}
+        return result.outcome, f"{result.reason}; {why}", {}
+    responses = {k: float(v) for k, v in values.items()
+                 if isinstance(v, (int, float)) and math.isfinite(float(v))}
+    if result.outcome == "not_passed":
+        responses = {k: v for k, v in responses.items() if k == SHOCK_RESPONSE}
+    return result.outcome, result.reason, responses
+
+
+def _record(key: str, outcome: str, reason: str, responses: dict, wall_time_s: float | None) -> dict:
+    return {"run_key": key, "outcome": outcome, "reason": reason, "responses": responses,
+            "wall_time_s": None if wall_time_s is None else round(wall_time_s, 3),
+            "model_version": MODEL_VERSION, "finished_utc": _utc_now()}
+
+
+def _failure_record(key: str, error: str | None) -> dict:
+    return _record(key, "failed", error or "no result", {}, None)
+
+
+def _save_record(run: _Run, record: dict) -> None:
+    """Write a run's record from the driver (scenario.json too, when the worker did not)."""
+    run.folder.mkdir(parents=True, exist_ok=True)
+    if not (run.folder / SCENARIO_FILE).exists():
+        write_json(run.folder / SCENARIO_FILE, run.scenario.model_dump(mode="json"))
+    write_record(run.folder, record)
+
+
+@contextmanager
+def _run_log(path: Path) -> Iterator[logging.Logger]:
+    """Send the ``study`` loggers' INFO and above to ``path`` while a run executes.
+
+    The handler sits on the package logger, so the model's own loggers (``study.vehicle`` ...)
+    land in the run's log too; this assumes one run at a time per process (workers are
+    single-threaded).
+    """
+    handler = logging.FileHandler(path, mode="w", encoding="utf-8")
+    handler.setFormatter(logging.Formatter("%(asctime)s %(levelname)s %(name)s: %(message)s"))
+    package = logging.getLogger("study")
+    level = package.level
+    package.addHandler(handler)
+    package.setLevel(logging.INFO)
+    try:
+        yield logging.getLogger("study.run")
+    finally:
+        package.removeHandler(handler)
+        package.setLevel(level)
+        handler.close()
+
+
+def _table_text(study: StudyFile, points: list[dict], keys: list[str], records: dict[str, dict]) -> str:
+    names = [v.name for v in study.variables]
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(["point", *names, *TABLE_RESPONSES, "outcome", "reason", "wall_time_s", "run_key"])
+    for i, (point, key) in enumerate(zip(points, keys), start=1):
+        record = records[key]
+        responses = record.get("responses", {})
+        writer.writerow([i, *(_number(point[n]) for n in names), *(_number(responses.get(r)) for r in TABLE_RESPONSES),
+                         record["outcome"], record.get("reason", ""), _number(record.get("wall_time_s")),
+                         run_folder("", key).name])
+    return buffer.getvalue()
+
+
+def _number(x: Any) -> str:
+    return "" if x is None else repr(float(x))
+
+
+def _run_counts(keys: dict[str, list[str]], records: dict[str, dict | None], computed: set[str]) -> dict:
+    """Rows by outcome per table (unfinished rows as ``pending``), and the unique runs computed."""
+    counts: dict[str, Any] = {}
+    for table, table_keys in keys.items():
+        by_outcome = dict.fromkeys((*OUTCOMES, "pending"), 0)
+        for key in table_keys:
+            by_outcome[records[key]["outcome"] if records.get(key) else "pending"] += 1
+        counts[table] = by_outcome
+    finished = {k for k in computed if records.get(k)}
+    counts["unique_runs"] = len(records)
+    counts["computed"] = len(finished)
+    counts["cached"] = len(records) - len(computed)
+    return counts
+
+
+def _failure_lines(keys: dict[str, list[str]], records: dict[str, dict]) -> list[str]:
+    lines = []
+    for table, table_keys in keys.items():
+        for i, key in enumerate(table_keys, start=1):
+            record = records[key]
+            if record["outcome"] != "completed":
+                lines.append(f"{table} point {i}: {record['outcome']}: {record.get('reason', '')}")
+    return lines
+
+
+def _provenance(loaded: StudySource, evaluation: dict, started: float) -> dict:
+    study = loaded.study
+    sources = {}
+    for name, attr in (("study_file", "doc"), ("base_file", "base_doc")):
+        path = getattr(getattr(loaded, attr, None), "path", None)
+        if path is not None:
+            sources[name] = {"path": str(Path(path).resolve()), "sha256": hashlib.sha256(Path(path).read_bytes()).hexdigest()}
+    versions = {"python": platform.python_version(), "study": __version__}
+    for package in RECORDED_PACKAGES:
+        try:
+            versions[package] = metadata.version(package)
+        except metadata.PackageNotFoundError:
+            versions[package] = None
+    return {**study.model_dump(mode="json"),
+            "seeds": {"design": study.design.seed, "test_points": study.test_points.seed},
+            "sources": sources, "evaluation": evaluation, "model_version": MODEL_VERSION, "versions": versions,
+            "platform": platform.platform(), "command": sys.argv,
+            "created_utc": datetime.fromtimestamp(started, timezone.utc).isoformat(timespec="seconds"),
+            "tables": {"training": TABLE_FILE, "test": TEST_FILE}}
+
+
+def _utc_now() -> str:
+    return datetime.now(timezone.utc).isoformat(timespec="seconds")
+
+
+class _Progress:
+    """tqdm bar of finished runs / all runs, with failures and the expected finish time; silent when
+    disabled or when stderr is not a terminal."""
+
+    def __init__(self, name: str, total: int, records: dict, computed: set, enabled: bool):
+        from tqdm import tqdm
+
+        cached = total - len(computed)
+        self.failed = sum(1 for k, r in records.items() if r and k not in computed and r["outcome"] == "failed")
+        self.remaining = len(computed)
+        self.done = 0
+        self.started = time.monotonic()
+        self.bar = tqdm(total=total, initial=cached, desc=name, unit="run", dynamic_ncols=True,
+                        disable=not enabled or not sys.stderr.isatty())
+        self.bar.set_postfix(failed=self.failed)
+
+    def update(self, record: dict) -> None:
+        self.done += 1
+        self.remaining -= 1
+        self.failed += record["outcome"] == "failed"
+        left_s = (time.monotonic() - self.started) / self.done * self.remaining
+        finish = time.strftime("%H:%M", time.localtime(time.time() + left_s))
+        self.bar.set_postfix(failed=self.failed, finish=finish, refresh=False)
+        self.bar.update(1)
+
+    def __enter__(self) -> "_Progress":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.bar.close()

@@ -1,0 +1,283 @@
+"""Tables beside the study results: passability (Tables 7 and 8), model verification (Tables 11-13),
+runs and model summary, assumptions and provenance."""
+from __future__ import annotations
+
+import json
+import statistics
+
+from study.report.inputs import StudyData
+from study.report.tables import Cell, Column, Table, cell, label_of, quantity_column, text_column, unit_of
+
+#: Passability numbers the paper states (section 5.1), m, by (group, key) of passability.json.
+PAPER_PASSABILITY = {
+    ("trench", "static_method_m"): 2.68, ("trench", "kuhner_m"): 2.76, ("trench", "simulated_limit_m"): 2.70,
+    ("wall", "stage1_m"): 0.9, ("wall", "stage2_m"): 1.09, ("wall", "simulated_limit_m"): 0.9,
+}
+PASSABILITY_LABELS = {
+    ("trench", "static_method_m"): "Trench width, static method (min. CoM-to-axle distance)",
+    ("trench", "kuhner_m"): "Trench width, Kuhner's empirical formula",
+    ("trench", "simulated_limit_m"): "Trench width, largest passed in simulation",
+    ("wall", "stage1_m"): "Wall height, first stage (idler axle, track slip)",
+    ("wall", "stage2_m"): "Wall height, second stage (trim angle)",
+    ("wall", "simulated_limit_m"): "Wall height, largest passed in simulation",
+}
+OBSTACLE_TERRAINS = ("platform", "trench", "wall", "obstacle")
+CHANNEL_LABELS = {"ax_mps2": "a_x (longitudinal)", "ay_mps2": "a_y (lateral)", "az_mps2": "a_z (vertical)"}
+NO_MEASUREMENT = "no measurement was supplied: simulated values only"
+#: The model size the paper states (section 2.1).
+PAPER_MODEL = {"bodies": "231", "coordinates": "1,182 degrees of freedom"}
+
+#: Reconstructed or assumed choices built into the workbench, always listed with the assumptions.
+BUILT_IN_ASSUMPTIONS = (
+    ("Roughness coefficient -> Gd(n0)",
+     "the paper's 'pavement roughness coefficient' is the ISO 8608 displacement PSD Gd(n0) [m³] at "
+     "n0 = 0.1 cycles/m, waviness w = 2", "assumed",
+     "the paper does not define its coefficient; class means A..H are 16e-6 * 4^k m³"),
+    ("Absorbed power vs vertical weighted RMS", "P ≈ 1.4 a_wz² (W, a_wz in m/s²): 6 W ↔ 2.07 m/s², "
+     "y2 limit 2.07 / 3 = 0.69 m/s²", "reconstructed",
+     "the paper's empirical relation is lost; 2.07 = sqrt(6 / 1.4) fits its numbers"),
+    ("Comfort-class rule", "upper-bound rule: each class of Table 1 ends at the upper bound of its "
+     "range (0.315, 0.63, 1.0, 1.6, 2.5 m/s²); a value on a bound belongs to the higher class", "assumed",
+     "ISO 2631-1 Annex C ranges overlap"),
+    ("Wall second-stage formula", "H = (l - (h_g + r) tan a) sin a + r (1 - cos a)", "reconstructed",
+     "l: CoM to sprocket axle horizontally, h_g: CoM above the sprocket axle, r: sprocket radius, "
+     "a: trim angle; the paper's formula (22) is lost"),
+)
+
+
+def passability_tables(data: StudyData) -> list[Table]:
+    """Table 7 (vehicle dimensions) and Table 8 (geometric and simulated passability), or []."""
+    p = data.passability
+    if not p:
+        return []
+    tables = []
+    vehicle = p.get("vehicle") or {}
+    if vehicle:
+        cols = [text_column("dimension", "Dimension"), quantity_column("value", "Value"), text_column("unit", "Unit")]
+        t7 = Table("table-7", "Table 7", "Table 7. Key dimensions of the vehicle",
+                   "The vehicle dimensions the passability formulas use (passability.json).", cols, study=data.name)
+        for key, value in vehicle.items():
+            t7.add_row([cell(label_of(key), cols[0]), cell(value, cols[1]), cell(unit_of(key), cols[2])])
+        tables.append(t7)
+    cols = [text_column("quantity", "Quantity"), quantity_column("value_m", "This model"),
+            quantity_column("paper_m", "Paper")]
+    t8 = Table("table-8", "Table 8", "Table 8. Geometric passability: largest trench width and wall height",
+               "Trench width by the static method and Kuhner's formula, wall height by the first and second "
+               "climbing stages, and the limits found by simulation at 6 km/h, beside the paper's values.",
+               cols, study=data.name)
+    for group in ("trench", "wall"):
+        for key, value in (p.get(group) or {}).items():
+            label = PASSABILITY_LABELS.get((group, key), f"{group}: {label_of(key)}")
+            shown = cell(value, cols[1]) if value is not None else Cell(None, "— (not simulated)")
+            t8.add_row([cell(label, cols[0]), shown, cell(PAPER_PASSABILITY.get((group, key)), cols[2])])
+    t8.footnotes += [(name, str(text)) for name, text in (p.get("formulas") or {}).items()]
+    if t8.rows:
+        tables.append(t8)
+    return tables
+
+
+def verification_tables(data: StudyData) -> list[Table]:
+    """Tables 11 (road RMS), 12 (road dominant frequencies), 13 (obstacle platform), and the indices
+    of the measured and simulated records, or [] without verification.json."""
+    cases = [c for c in data.verification or [] if isinstance(c, dict)]
+    if not cases:
+        return []
+    obstacle = [c for c in cases if _is_obstacle(c)]
+    road = [c for c in cases if not _is_obstacle(c)]
+    tables = []
+    if road:
+        tables.append(_verification_table(data, road, "11", "RMS acceleration, uneven road", ("rms",)))
+        tables.append(_verification_table(data, road, "12", "dominant vibration frequency, uneven road", ("hz",)))
+    if obstacle:
+        tables.append(_verification_table(data, obstacle, "13", "RMS acceleration and dominant frequency, "
+                                          "obstacle platform", ("rms", "hz")))
+    indices = _indices_table(data, cases)
+    if indices is not None:
+        tables.append(indices)
+    return tables
+
+
+def _is_obstacle(case: dict) -> bool:
+    return case.get("kind") == "obstacle" or case.get("terrain") in OBSTACLE_TERRAINS
+
+
+def _verification_table(data: StudyData, cases: list[dict], number: str, what: str, parts: tuple) -> Table:
+    cols = [text_column("case", "Case"), text_column("channel", "Channel"), text_column("unit", "Unit")]
+    specs = {"rms": ("rms", "RMS", "sim_rms", "meas_rms"),
+             "hz": ("dominant_hz", "dominant frequency", "sim_dominant_hz", "meas_dominant_hz")}
+    for part in parts:
+        key, label, _, _ = specs[part]
+        cols += [quantity_column(f"sim_{key}", f"Simulated {label}"), quantity_column(f"meas_{key}", f"Measured {label}"),
+                 Column(f"diff_{key}_pct", f"Difference {label}", "%", ".1f", "0.0")]
+        if part == "rms":
+            for c in cols[-3:-1]:
+                c.fmt, c.excel_format = ".3f", "0.000"
+    measured = any(ch.get("meas_rms") is not None or ch.get("meas_dominant_hz") is not None
+                   for c in cases for ch in c["channels"].values() if isinstance(ch, dict))
+    table = Table(f"table-{number}", f"Table {number}", f"Table {number}. Model verification: {what}",
+                  "Simulated and measured values at the driver's seat, difference = (simulated - measured) / "
+                  "measured." + ("" if measured else f" For every case {NO_MEASUREMENT}."), cols, study=data.name)
+    for case in cases:
+        for channel, ch in case["channels"].items():
+            ch = ch if isinstance(ch, dict) else {}
+            row = [cell(str(case.get("case", "")), cols[0]), cell(CHANNEL_LABELS.get(channel, channel), cols[1]),
+                   cell(unit_of(channel) or "—", cols[2])]
+            for part in parts:
+                _, _, sim_key, meas_key = specs[part]
+                sim, meas = ch.get(sim_key), ch.get(meas_key)
+                i = len(row)
+                mark = "n" if meas is None else ""
+                row += [cell(sim, cols[i]), cell(meas, cols[i + 1], mark=mark, css="missing" if mark else ""),
+                        cell(_difference_pct(sim, meas), cols[i + 2])]
+            table.add_row(row)
+    if any(c.mark == "n" for row in table.rows for c in row):
+        table.footnotes.append(("n", NO_MEASUREMENT))
+    return table
+
+
+def _indices_table(data: StudyData, cases: list[dict]) -> Table | None:
+    with_indices = [c for c in cases if isinstance(c.get("indices"), dict) and c["indices"]]
+    if not with_indices:
+        return None
+    cols = [text_column("case", "Case"), text_column("index", "Index"), text_column("unit", "Unit"),
+            quantity_column("sim", "Simulated"), quantity_column("meas", "Measured"),
+            Column("diff_pct", "Difference", "%", ".1f", "0.0")]
+    table = Table("verification-indices", "Verification indices", "Ride and shock indices, simulated and measured",
+                  "The indices of run-study compare: weighted RMS per axis (Wd on x and y, Wk on z), total value, "
+                  "absorbed power and 30 Hz shock peak of the measured record and of the matching simulation.",
+                  cols, study=data.name)
+    for case in with_indices:
+        for name, pair in case["indices"].items():
+            pair = pair if isinstance(pair, dict) else {}
+            sim, meas = pair.get("sim"), pair.get("meas")
+            table.add_row([cell(str(case.get("case", "")), cols[0]), cell(label_of(name), cols[1]),
+                           cell(unit_of(name) or "—", cols[2]), cell(sim, cols[3]),
+                           cell(meas, cols[4], mark="n" if meas is None else "", css="missing" if meas is None else ""),
+                           cell(_difference_pct(sim, meas), cols[5])])
+    if any(c.mark == "n" for row in table.rows for c in row):
+        table.footnotes.append(("n", NO_MEASUREMENT))
+    return table
+
+
+def _difference_pct(sim, meas) -> float | None:
+    if not isinstance(sim, (int, float)) or not isinstance(meas, (int, float)) or meas == 0:
+        return None
+    return 100.0 * (sim - meas) / meas
+
+
+def runs_table(data: StudyData) -> Table:
+    """Every run of the study: outcome, reason, wall time, real-time factor and its cache key."""
+    cols = [text_column("set", "Set"), text_column("point", "Point"),
+            *(quantity_column(v) for v in data.variables), text_column("outcome", "Outcome"),
+            text_column("reason", "Reason"), quantity_column("wall_time_s", "Wall time"),
+            quantity_column("real_time_factor", "Real-time factor"), text_column("run_key", "Run key (scenario hash)")]
+    cols[-2].fmt, cols[-2].excel_format = ".3g", "0.000"
+    table = Table("runs", "Runs", f"Runs of {data.name}",
+                  "Every training and test run with its outcome, wall time and run key (the SHA-256 of the run's "
+                  "canonical scenario and the model version, the name of its folder runs/<key>/). Runs that did "
+                  "not complete are highlighted.", cols, study=data.name, collapsed=True)
+    for which, runs in (("training", data.train), ("test", data.test)):
+        for run in runs:
+            summary = data.summaries.get(run.run_key, {})
+            css = "" if run.completed else f"run-{run.outcome}"
+            table.add_row([cell(which, cols[0]), cell(run.point, cols[1]),
+                           *(cell(run.values.get(v), cols[2 + i]) for i, v in enumerate(data.variables)),
+                           cell(run.outcome, cols[-5], css=css), cell(run.reason or None, cols[-4]),
+                           cell(run.values.get("wall_time_s"), cols[-3]),
+                           cell(_number(summary.get("real_time_factor")), cols[-2]),
+                           cell(run.run_key or None, cols[-1])], css)
+    return table
+
+
+def model_summary_table(data: StudyData) -> Table | None:
+    """Model size and speed from the runs' summary.json files, or None when none was found."""
+    summaries = list(data.summaries.values())
+    if not summaries:
+        return None
+    cols = [text_column("quantity", "Quantity"), text_column("value", "This model"), text_column("paper", "Paper")]
+    table = Table("model-summary", "Model summary", f"Model summary, {data.name}",
+                  f"From the summary.json of {len(summaries)} run(s).", cols, study=data.name)
+    for key, label in (("bodies", "Rigid bodies"), ("coordinates", "Coordinates")):
+        values = sorted({str(s[key]) for s in summaries if key in s})
+        if values:
+            table.add_row([cell(label, cols[0]), cell(", ".join(values), cols[1]), cell(PAPER_MODEL[key], cols[2])])
+    rtf = [v for v in (_number(s.get("real_time_factor")) for s in summaries) if v is not None]
+    if rtf:
+        table.add_row([cell("Real-time factor (wall time / simulated time)", cols[0]),
+                       cell(f"median {statistics.median(rtf):.3g}, range {min(rtf):.3g}–{max(rtf):.3g}", cols[1]),
+                       cell(None, cols[2])])
+    walls = [r.values.get("wall_time_s") for r in [*data.train, *data.test] if r.values.get("wall_time_s") is not None]
+    if walls:
+        table.add_row([cell("Total wall time of the runs", cols[0]), cell(f"{sum(walls):.0f} s", cols[1]),
+                       cell(None, cols[2])])
+    return table
+
+
+def assumptions_table(studies: list[StudyData]) -> Table:
+    """Every reconstructed formula and assumed value: the built-in ones, the relative-RMSE choice
+    of each study, and each study's assumptions.json."""
+    from study.report.study_tables import rel_rmse_formula
+
+    cols = [text_column("name", "Name"), text_column("value", "Value"), text_column("source", "Source"),
+            text_column("note", "Note"), text_column("from", "Listed by")]
+    table = Table("assumptions", "Assumptions", "Assumptions and reconstructed formulas",
+                  "Source: paper (stated in the paper), derived (computed from stated values), assumed (a choice "
+                  "made here), reconstructed (a lost formula rebuilt from the paper's numbers).", cols)
+    entries = [(*a, "workbench") for a in BUILT_IN_ASSUMPTIONS]
+    for data in studies:
+        if data.fit:
+            entries.append(("Relative RMSE formula", rel_rmse_formula(data), "assumed",
+                            "the paper's formula is lost; named options: rmse_over_mean = RMSE / mean(y), "
+                            "mean_relative = sqrt(mean(((y - yhat) / y)²))", data.name))
+        for item in data.assumptions or []:
+            entries.append((str(item.get("name", "")), _text(item.get("value")), str(item.get("source", "")),
+                            str(item.get("note", "")), data.name))
+    seen = set()
+    for entry in entries:
+        if entry[:4] in seen:
+            continue
+        seen.add(entry[:4])
+        table.add_row([cell(v or None, c) for v, c in zip(entry, cols)])
+    return table
+
+
+def provenance_table(data: StudyData, generated: str, workbench_version: str) -> Table:
+    """Where the study's numbers come from: study file and hash, model and package versions, dates,
+    input file hashes, run counts; any other scalar study.json field is listed too."""
+    cols = [text_column("item", "Item"), text_column("value", "Value")]
+    table = Table("provenance", "Provenance", f"Provenance of {data.name}",
+                  "Versions, dates and SHA-256 hashes of the study's inputs; the run keys are in the runs table.",
+                  cols, study=data.name)
+    meta = data.meta
+    rows = [("Study", data.name), ("Study type", data.study_type), ("Folder", str(data.directory)),
+            ("Study file", meta.get("study_file")), ("Study file SHA-256", meta.get("study_sha256")),
+            ("Created", meta.get("created")), ("Model version", meta.get("model_version")),
+            ("Report generated", generated), ("Report written by", f"tracked-ride-workbench {workbench_version}"),
+            ("Design", json.dumps(meta["design"], sort_keys=True) if "design" in meta else None),
+            ("Variables", "; ".join(_variable_text(v) for v in meta["variables"])),
+            ("Surrogates", ", ".join(map(str, meta.get("surrogates") or [])) or None)]
+    counts = {o: sum(r.outcome == o for r in data.train) for o in ("completed", "failed", "not_passed")}
+    rows.append(("Training runs", f"{len(data.train)} ({', '.join(f'{n} {o}' for o, n in counts.items())})"))
+    rows.append(("Test runs", str(len(data.test))))
+    rows += [(f"Package {name}", version) for name, version in sorted((meta.get("package_versions") or {}).items())]
+    rows += [(f"SHA-256 of {name}", digest) for name, digest in data.file_hashes.items()]
+    known = {"name", "study_type", "variables", "responses", "design", "thresholds", "surrogates",
+             "package_versions", "model_version", "created", "study_file", "study_sha256", "report"}
+    rows += [(key, _text(value)) for key, value in meta.items()
+             if key not in known and isinstance(value, (str, int, float, bool))]
+    for item, value in rows:
+        table.add_row([cell(item, cols[0]), cell(_text(value) if value is not None else None, cols[1])])
+    return table
+
+
+def _variable_text(var: dict) -> str:
+    levels = f", {var['levels']} levels" if var.get("levels") else ""
+    return f"{var.get('name')} = {var.get('path', '?')} in [{var.get('min', '?')}, {var.get('max', '?')}]{levels}"
+
+
+def _number(value) -> float | None:
+    return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else None
+
+
+def _text(value) -> str:
+    return value if isinstance(value, str) else json.dumps(value)

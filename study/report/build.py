@@ -1,0 +1,220 @@
+"""Build the report of one or more study folders: HTML, Excel and a CSV per table.
+
+``build_report([dir], dir)`` writes ``report.html``, ``report.xlsx`` and ``tables/<id>.csv`` from
+the files of the folder alone; no simulation is rerun. Several folders make one combined report
+with all their tables (a table that more than one study has gets the study name in its id and
+sheet name). A section whose data is missing says so and shows no number.
+"""
+from __future__ import annotations
+
+import os
+from collections import Counter
+from dataclasses import dataclass, field
+from datetime import datetime, timezone
+from pathlib import Path
+
+from study import __version__
+from study.errors import InputError
+from study.report import annex_tables, figures, study_tables
+from study.report.inputs import StudyData, load_study_dir
+from study.report.tables import Table, write_csv
+
+#: Paper tables, the report section each belongs to, and what it needs.
+PAPER_TABLES = {
+    "1": ("comfort", ""), "6": ("results", "a road study"), "9": ("results", "a trench study"),
+    "10": ("results", "a wall study"), "7": ("passability", "passability.json with vehicle dimensions"),
+    "8": ("passability", "passability.json"), "11": ("verification", "verification.json with road cases"),
+    "12": ("verification", "verification.json with road cases"),
+    "13": ("verification", "verification.json with obstacle-platform cases"),
+    "14": ("surrogates", "a road study with fit.json"), "15": ("surrogates", "a road study with fit.json"),
+    "16": ("surrogates", "a trench study with fit.json"), "17": ("surrogates", "a wall study with fit.json"),
+}
+SECTIONS = (
+    ("comfort", "Comfort scale"), ("results", "Simulation results"), ("passability", "Geometric passability"),
+    ("verification", "Model verification"), ("surrogates", "Surrogate models"),
+    ("thresholds", "Threshold speeds"), ("runs", "Runs and model"), ("methods", "Methods and assumptions"),
+    ("provenance", "Provenance"),
+)
+EXCEL_SHEET_CHARS = str.maketrans({c: "-" for c in "[]:*?/\\"})
+
+
+@dataclass
+class Note:
+    """A sentence in a section, e.g. why a table is missing."""
+
+    text: str
+    kind = "note"
+
+
+@dataclass
+class Section:
+    """A report section: tables, figures and notes in reading order."""
+
+    key: str
+    title: str
+    items: list = field(default_factory=list)
+
+
+@dataclass
+class Report:
+    """A whole report, ready to render."""
+
+    title: str
+    generated: str
+    version: str
+    studies: list[StudyData]
+    sections: list[Section]
+
+    @property
+    def tables(self) -> list[Table]:
+        """Every table, in reading order."""
+        return [i for s in self.sections for i in s.items if i.kind == "table"]
+
+    @property
+    def figures(self) -> list[figures.Figure]:
+        """Every figure, in reading order."""
+        return [i for s in self.sections for i in s.items if i.kind == "figure"]
+
+    @property
+    def notes(self) -> list[str]:
+        """Every note, prefixed with its section title."""
+        return [f"{s.title}: {i.text}" for s in self.sections for i in s.items if i.kind == "note"]
+
+
+def build_report(study_dirs: list[Path], out_dir: Path) -> dict[str, Path]:
+    """Write report.html, report.xlsx and tables/*.csv of ``study_dirs`` into ``out_dir``.
+
+    Returns ``{"html": path, "excel": path, "tables": folder}``. Raises InputError for a missing
+    folder, a folder without table.csv, or malformed input files (every problem at once).
+    """
+    from study.report.excel import write_workbook
+    from study.report.html import write_html
+
+    report = assemble(load_studies(study_dirs))
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    tables_dir = out / "tables"
+    for table in report.tables:
+        write_csv(table, tables_dir / f"{table.key}.csv")
+    return {"html": write_html(report, out / "report.html"),
+            "excel": write_workbook(report, out / "report.xlsx"), "tables": tables_dir}
+
+
+def load_studies(study_dirs: list[Path]) -> list[StudyData]:
+    """Load every folder; raise one InputError with the problems of all of them."""
+    if not study_dirs:
+        raise InputError("no study folder given")
+    studies, problems = [], []
+    for d in study_dirs:
+        try:
+            studies.append(load_study_dir(d))
+        except InputError as exc:
+            problems += exc.problems
+    if problems:
+        raise InputError(problems)
+    return studies
+
+
+def assemble(studies: list[StudyData], generated: str | None = None) -> Report:
+    """Lay out the report of ``studies``: every section, table, figure and missing-data note."""
+    generated = generated or _generated()
+    sections = {key: Section(key, title) for key, title in SECTIONS}
+    sections["comfort"].items.append(study_tables.comfort_table())
+    for data in studies:
+        _results(data, sections["results"])
+        sections["passability"].items += annex_tables.passability_tables(data)
+        sections["verification"].items += annex_tables.verification_tables(data) + figures.psd_figures(data)
+        _surrogates(data, sections["surrogates"])
+        _thresholds(data, sections["thresholds"])
+        summary = annex_tables.model_summary_table(data)
+        sections["runs"].items += ([summary] if summary else []) + [annex_tables.runs_table(data)]
+        sections["provenance"].items.append(annex_tables.provenance_table(data, generated, __version__))
+        sections["provenance"].items += [Note(n) for n in data.notes]
+    sections["methods"].items.append(annex_tables.assumptions_table(studies))
+    _missing_tables(studies, sections)
+    report = Report(_title(studies), generated, __version__, studies, list(sections.values()))
+    _unique_names(report)
+    return report
+
+
+def _results(data: StudyData, section: Section) -> None:
+    if data.study_type in study_tables.GRID_TABLE:
+        grid, why = study_tables.grid_table(data)
+        if grid is None:
+            section.items.append(Note(f"{data.name}: no Table {study_tables.GRID_TABLE[data.study_type]}: {why}."))
+            section.items.append(study_tables.points_table(data, data.train))
+        else:
+            section.items.append(grid)
+            figure = figures.grid_figure(data)
+            section.items += [figure] if figure else []
+    else:
+        section.items.append(study_tables.points_table(data, data.train))
+    if data.test:
+        section.items.append(study_tables.points_table(data, data.test, test=True))
+    else:
+        section.items.append(Note(f"{data.name}: no test.csv (or it is empty): no test points."))
+
+
+def _surrogates(data: StudyData, section: Section) -> None:
+    if not data.fit:
+        section.items.append(Note(f"{data.name}: no fit.json in {data.directory}: no response surfaces and no "
+                                  "accuracy tables (run-study fit writes it)."))
+        return
+    surfaces = figures.surface_figures(data)
+    section.items += surfaces
+    if not surfaces:
+        section.items.append(Note(f"{data.name}: fit.json holds no response surface to plot."))
+    section.items += study_tables.accuracy_tables(data)
+
+
+def _thresholds(data: StudyData, section: Section) -> None:
+    table = study_tables.threshold_table(data)
+    if table is None:
+        section.items.append(Note(f"{data.name}: no thresholds.json in {data.directory}: no threshold speeds."))
+        return
+    section.items.append(table)
+    figure = figures.threshold_figure(data)
+    section.items += [figure] if figure else []
+
+
+def _missing_tables(studies: list[StudyData], sections: dict[str, Section]) -> None:
+    """A note for each paper table the studies do not supply, saying what it needs."""
+    present = {t.sheet.split(" ")[1] for s in sections.values() for t in s.items
+               if t.kind == "table" and t.sheet.startswith("Table ")}
+    names = ", ".join(f"{d.name} ({d.study_type})" for d in studies)
+    for number, (key, needs) in PAPER_TABLES.items():
+        if number not in present:
+            sections[key].items.append(Note(f"Table {number} is not shown: it needs {needs}; "
+                                            f"this report has {names}."))
+
+
+def _unique_names(report: Report) -> None:
+    """Give every table and figure a unique id, and every table a unique Excel sheet name."""
+    items = report.tables + report.figures
+    counts = Counter(i.key for i in items)
+    for item in items:
+        if counts[item.key] > 1:
+            item.key = f"{item.key}-{figures.slug(item.study)}"
+            if item.kind == "table":
+                item.sheet = f"{item.sheet} ({item.study})"
+    used: set[str] = set()
+    for table in report.tables:
+        base = name = table.sheet.translate(EXCEL_SHEET_CHARS)[:31]
+        n = 2
+        while name.lower() in used:
+            name, n = f"{base[: 31 - len(str(n)) - 1]} {n}", n + 1
+        used.add(name.lower())
+        table.sheet = name
+
+
+def _title(studies: list[StudyData]) -> str:
+    if len(studies) == 1:
+        return f"Study report: {studies[0].title}"
+    return "Combined study report: " + ", ".join(d.title for d in studies)
+
+
+def _generated() -> str:
+    """Now (UTC), or SOURCE_DATE_EPOCH when set, for reproducible output."""
+    epoch = os.environ.get("SOURCE_DATE_EPOCH")
+    when = datetime.fromtimestamp(int(epoch), timezone.utc) if epoch else datetime.now(timezone.utc)
+    return when.replace(microsecond=0).isoformat()

@@ -1,0 +1,331 @@
+"""The paper's result tables built from one study folder: Tables 1, 6, 9, 10, 14-17, test points
+and threshold speeds. Each builder returns a :class:`~study.report.tables.Table`, or None when the
+folder lacks its data (the caller then says so in the report).
+"""
+from __future__ import annotations
+
+from study.report.inputs import Run, StudyData
+from study.report.tables import (
+    MODEL_LABELS, Cell, Chart, Column, RunMarks, Table, cell, label_of, metric_column,
+    quantity_column, short_of, text_column,
+)
+
+SPEED = "speed_kmh"
+SHOCK = "y5_shock_peak_mps2"
+#: Table numbers of the grid and accuracy tables by study type (the paper's numbering).
+GRID_TABLE = {"trench": "9", "wall": "10"}
+ACCURACY_TABLES = {"trench": "16", "wall": "17"}
+STUDY_LABELS = {"road": "uneven-road", "trench": "trench", "wall": "vertical-wall", "other": ""}
+
+#: ISO 2631-1 Annex C comfort reactions as the standard states them (overlapping ranges), m/s^2.
+COMFORT_SCALE = (
+    (None, 0.315, "not uncomfortable"),
+    (0.315, 0.63, "a little uncomfortable"),
+    (0.5, 1.0, "fairly uncomfortable"),
+    (0.8, 1.6, "uncomfortable"),
+    (1.25, 2.5, "very uncomfortable"),
+    (2.0, None, "extremely uncomfortable"),
+)
+
+
+def comfort_table() -> Table:
+    """Table 1: the comfort scale of ISO 2631-1 and the non-overlapping classes used here."""
+    from study.metrics.indices import COMFORT_CLASSES
+
+    cols = [quantity_column("from_mps2", "Range from"), quantity_column("to_mps2", "Range to"),
+            text_column("reaction", "Reaction"), quantity_column("class_from_mps2", "Class used from"),
+            quantity_column("class_to_mps2", "Class used to")]
+    table = Table("table-1", "Table 1", "Table 1. Comfort reactions to vibration (ISO 2631-1 Annex C)",
+                  "Total weighted RMS acceleration a_v and the likely reaction. The standard's ranges "
+                  "overlap; classifying a value needs a rule. This workbench uses the upper-bound rule: "
+                  "each class ends at the upper bound of its range in the standard, and a value on a bound "
+                  "belongs to the higher class. — marks an open end.", cols)
+    uppers = [upper for upper, _ in COMFORT_CLASSES]
+    assigned = {label: (low, None if upper == float("inf") else upper)
+                for (upper, label), low in zip(COMFORT_CLASSES, [None, *uppers[:-1]])}
+    for low, high, reaction in COMFORT_SCALE:
+        a_low, a_high = assigned.get(reaction, (None, None))
+        table.add_row([cell(low, cols[0]), cell(high, cols[1]), cell(reaction, cols[2]),
+                       cell(a_low, cols[3]), cell(a_high, cols[4])])
+    return table
+
+
+def points_table(data: StudyData, runs: list[Run], test: bool = False) -> Table:
+    """Table 6 (road training samples), or the training or test points of another study:
+    one row per point with the design variables, the responses, the comfort class and the outcome."""
+    from study.metrics.indices import comfort_class
+
+    numbered = data.study_type == "road" and not test
+    names = [*data.variables, *data.responses]
+    cols = [text_column("point", "Point"), *(quantity_column(n) for n in names)]
+    comfort = "y1_driver_av_mps2" in data.responses
+    if comfort:
+        cols.append(text_column("driver_comfort", "Driver comfort (Table 1)"))
+    cols.append(text_column("outcome", "Outcome"))
+    which = "test points" if test else "training points"
+    kind = STUDY_LABELS[data.study_type]
+    if numbered:
+        key, sheet = "table-6", "Table 6"
+        title = f"Table 6. Ride indices of the {kind} study {data.name} at the {len(runs)} training samples"
+    else:
+        key, sheet = ("test-points", "Test points") if test else ("training-points", "Training points")
+        title = f"{which.capitalize()} of the {kind + ' ' if kind else ''}study {data.name} ({len(runs)})"
+    caption = (f"One row per {which[:-1]}, in design order: the design variables and the responses "
+               f"({', '.join(short_of(r) for r in data.responses) or 'none'}) from table.csv"
+               f"{'' if not test else ' (test.csv)'}.")
+    table = Table(key, sheet, title, caption, cols, study=data.name)
+    marks = RunMarks(table)
+    for run in runs:
+        mark, css = marks.of(run)
+        cells = [Cell(run.point, run.point, mark=mark, css=css, comment=run.reason)]
+        cells += [cell(run.values.get(n), cols[i + 1]) for i, n in enumerate(names)]
+        if comfort:
+            av = run.values.get("y1_driver_av_mps2")
+            cells.append(cell(comfort_class(av) if av is not None else None, cols[-2]))
+        cells.append(cell(run.outcome, cols[-1], css=css))
+        table.add_row(cells, css)
+    return table
+
+
+def grid_table(data: StudyData) -> tuple[Table | None, str]:
+    """Table 9 (trench) or 10 (wall): y5 pivoted to rows = obstacle sizes, columns = speeds.
+
+    Returns (table, "") or (None, why not)."""
+    number = GRID_TABLE.get(data.study_type)
+    sizes = [v for v in data.variables if v != SPEED]
+    if number is None:
+        return None, "only trench and wall studies have a speed x size grid"
+    if SPEED not in data.variables or len(sizes) != 1:
+        return None, f"the grid needs the variables {SPEED} and one obstacle size, not {data.variables}"
+    if SHOCK not in data.columns:
+        return None, f"table.csv has no {SHOCK} column"
+    size = sizes[0]
+    cells: dict[tuple[float, float], Run] = {}
+    for run in data.train:
+        s, v = run.values.get(size), run.values.get(SPEED)
+        if s is not None and v is not None:
+            cells.setdefault((_level(s), _level(v)), run)
+    size_levels = sorted({s for s, _ in cells})
+    speed_levels = sorted({v for _, v in cells})
+    value_col = quantity_column(SHOCK)
+    cols = [quantity_column(size)] + [Column(f"{v:.12g}", format(v, ".1f"), "", value_col.fmt,
+                                              value_col.excel_format) for v in speed_levels]
+    obstacle = "trench width" if data.study_type == "trench" else "wall height"
+    table = Table(f"table-{number}", f"Table {number}",
+                  f"Table {number}. Peak vertical driver-seat acceleration y5 [m/s²] crossing the "
+                  f"{data.study_type}: {len(size_levels)} {obstacle}s x {len(speed_levels)} speeds "
+                  f"(study {data.name})",
+                  f"Largest positive peak of the 30 Hz low-passed vertical acceleration at the driver's "
+                  f"seat, full factorial design; rows: {label_of(size).lower()} "
+                  f"[{cols[0].unit}], columns: speed [km/h]. — : no value.",
+                  cols, group_header="Speed [km/h]", study=data.name,
+                  chart=Chart(f"y5 vs speed per {obstacle}", "Speed [km/h]", "y5 [m/s²]", None,
+                              list(range(1, len(cols)))))
+    marks = RunMarks(table)
+    for s in size_levels:
+        row = [cell(s, cols[0])]
+        for v in speed_levels:
+            run = cells.get((s, v))
+            if run is None:
+                row.append(Cell(None, "—", css="no-run", comment="no run at this point"))
+                continue
+            mark, css = marks.of(run, f" ({label_of(size).lower()} {s:g} {cols[0].unit}, speed {v:g} km/h)")
+            row.append(cell(run.values.get(SHOCK), value_col, mark=mark, css=css, comment=run.reason))
+        table.add_row(row)
+    return table, ""
+
+
+def accuracy_tables(data: StudyData) -> list[Table]:
+    """Tables 14 and 15 (road: R^2, relative RMSE per y1..y4), 16 (trench), 17 (wall), or an
+    unnumbered accuracy table; then the cross-validation table. Empty without fit.json."""
+    if not data.fit:
+        return []
+    responses = [r for r in data.fit.get("responses", {}) if isinstance(data.fit["responses"][r], dict)]
+    formula = rel_rmse_formula(data)
+    n_test = len(data.test)
+    where = f"on the {n_test} test points (test.csv)" if n_test else "on the test points"
+    tables = []
+    if data.study_type == "road":
+        for number, metric, what in (("14", "r2", "R²"), ("15", "rel_rmse", "relative RMSE")):
+            caption = f"{what} of each surrogate {where}, per response."
+            if metric == "rel_rmse":
+                caption += f" Relative RMSE = {formula}."
+            tables.append(_by_model_table(data, f"table-{number}", f"Table {number}",
+                                          f"Table {number}. {what} of the surrogates, {data.name}",
+                                          caption, [(r, metric, short_of(r)) for r in responses]))
+    else:
+        number = ACCURACY_TABLES.get(data.study_type)
+        key, sheet = (f"table-{number}", f"Table {number}") if number else ("surrogate-accuracy", "Surrogate accuracy")
+        title = f"{'Table ' + number + '. ' if number else ''}R² and relative RMSE of the surrogates, {data.name}"
+        specs = [(r, m, f"{short_of(r)} {w}") for r in responses for m, w in (("r2", "R²"), ("rel_rmse", "rel. RMSE"))]
+        tables.append(_by_model_table(data, key, sheet, title,
+                                      f"R² and relative RMSE {where}. Relative RMSE = {formula}.", specs))
+    tables.append(cross_validation_table(data, responses, formula))
+    return tables
+
+
+def rel_rmse_formula(data: StudyData) -> str:
+    """The relative-RMSE formula as printed: fit.json's, else the study file's named choice."""
+    recorded = (data.fit or {}).get("rel_rmse_formula")
+    if isinstance(recorded, dict) and recorded.get("text"):
+        return f"{recorded['text']} ({recorded.get('name', 'unnamed')})"
+    report = data.meta.get("report")
+    name = recorded if isinstance(recorded, str) else (report.get("rel_rmse") if isinstance(report, dict) else None)
+    if name:
+        from study.surrogates.validation import REL_RMSE_FORMULAS
+
+        return f"{REL_RMSE_FORMULAS.get(name, 'formula not known')} ({name})"
+    return "formula not recorded in fit.json"
+
+
+def _by_model_table(data: StudyData, key: str, sheet: str, title: str, caption: str,
+                    specs: list[tuple[str, str, str]]) -> Table:
+    """Rows = surrogates, one column per (response, metric, header) in ``specs``."""
+    fit = data.fit["responses"]
+    models = _models(data)
+    cols = [text_column("surrogate", "Surrogate")] + [metric_column(f"{r}_{m}", h) for r, m, h in specs]
+    table = Table(key, sheet, title, caption, cols, study=data.name)
+    for model in models:
+        row = [cell(MODEL_LABELS.get(model, model), cols[0])]
+        for (resp, metric, _), col in zip(specs, cols[1:]):
+            entry = fit[resp]
+            value = (entry.get(model) or {}).get(metric)
+            css = "best" if entry.get("best") == model else ""
+            mark = "*" if entry.get("best_by_test") == model else ""
+            row.append(cell(value, col, css=css, mark=mark))
+        table.add_row(row)
+    table.footnotes += [("bold", "the surrogate selected by cross-validation (fit.json 'best')"),
+                        ("*", "the lowest RMSE on the test points (fit.json 'best_by_test')"),
+                        ("—", "not computed")]
+    return table
+
+
+def cross_validation_table(data: StudyData, responses: list[str], formula: str) -> Table:
+    """Every accuracy measure of every surrogate: test R^2, RMSE and relative RMSE, Q^2 (LOO, k-fold)."""
+    cols = [text_column("response", "Response"), text_column("surrogate", "Surrogate"),
+            metric_column("r2", "R² (test)"), metric_column("rmse", "RMSE (test, response unit)"),
+            metric_column("rel_rmse", "Relative RMSE (test)"), metric_column("q2_loo", "Q² leave-one-out"),
+            metric_column("q2_kfold", "Q² k-fold"), text_column("selected", "Selected")]
+    table = Table("surrogate-validation", "Surrogate validation",
+                  f"Accuracy of every surrogate, {data.name}",
+                  "Held-out measures on the test points and cross-validated Q² on the training points. "
+                  "Interpolating models (Kriging, an RBF network with a centre per point) have no training "
+                  f"error, so only these numbers compare the models. Relative RMSE = {formula}.",
+                  cols, study=data.name)
+    for resp in responses:
+        entry = data.fit["responses"][resp]
+        for model in _models(data):
+            m = entry.get(model) or {}
+            flags = [w for w, k in (("cross-validation", "best"), ("test", "best_by_test")) if entry.get(k) == model]
+            css = "best" if entry.get("best") == model else ""
+            table.add_row([cell(short_of(resp), cols[0]), cell(MODEL_LABELS.get(model, model), cols[1]),
+                           *(cell(m.get(k), c, css=css) for k, c in zip(("r2", "rmse", "rel_rmse", "q2_loo", "q2_kfold"), cols[2:7])),
+                           cell(", ".join(flags), cols[7])])
+    return table
+
+
+def _models(data: StudyData) -> list[str]:
+    """Surrogate names present in fit.json, in the study's order (prsm, kriging, rbfnn)."""
+    order = list(data.meta.get("surrogates") or MODEL_LABELS)
+    found = {m for entry in data.fit["responses"].values() if isinstance(entry, dict)
+             for m in entry if m in MODEL_LABELS or isinstance(entry.get(m), dict) and "r2" in entry[m]}
+    return [m for m in order if m in found] + sorted(found - set(order))
+
+
+def threshold_table(data: StudyData) -> Table | None:
+    """Threshold speeds: per roughness, each index's speed and the ride-limited speed (road), or
+    per obstacle size the rated speed (trench, wall). None without thresholds.json."""
+    t = data.thresholds
+    if not t:
+        return None
+    return _ride_table(data, t) if t.get("kind") == "ride" else _obstacle_table(data, t)
+
+
+def _speed_cells(entry: dict, speed_min: float | None, speed_col: Column, status_col: Column) -> list[Cell]:
+    """A threshold speed as shown (with its band and range status) and its status as a text cell."""
+    status = entry.get("status") or ("within_range" if entry.get("speed_kmh") is not None else "")
+    speed = entry.get("speed_kmh")
+    low, high = entry.get("speed_low_kmh"), entry.get("speed_high_kmh")
+    if status == "within_range" and speed is not None:
+        text = format(speed, ".1f") + (f" ({low:.1f}–{high:.1f})" if low is not None and high is not None else "")
+        shown = Cell(speed, text)
+    elif status == "above_studied_range":
+        shown = Cell(None, f"≥ {speed:.1f}" if speed is not None else "above range", css="out-of-range",
+                     comment="limit not reached in the studied speed range")
+    elif status == "below_studied_range":
+        shown = Cell(None, f"< {speed_min:.1f}" if speed_min is not None else "below range", css="out-of-range",
+                     comment="limit already exceeded at the lowest studied speed")
+    else:
+        shown = cell(speed, speed_col)
+    return [shown, cell(status.replace("_", " ") or None, status_col)]
+
+
+def _speed_min(data: StudyData) -> float | None:
+    var = next((v for v in data.meta["variables"] if v.get("name") == SPEED), None)
+    return var.get("min") if var else None
+
+
+def _ride_table(data: StudyData, t: dict) -> Table:
+    rough = t.get("roughness_name") or "gd_n0_m3"
+    rows = [r for r in t.get("rows", []) if isinstance(r, dict)]
+    indices = list(dict.fromkeys(k for r in rows for k in (r.get("limits") or {})))
+    cols = [quantity_column(rough)]
+    for name in indices:
+        cols += [quantity_column(f"{name}_speed_kmh", f"{short_of(name)} speed"),
+                 text_column(f"{name}_status", f"{short_of(name)} status", html=False)]
+    cols += [quantity_column("ride_limited_speed_kmh", "Ride-limited speed"),
+             text_column("ride_limited_status", "Ride-limited status", html=False),
+             text_column("limiting_index", "Limiting index")]
+    limits = data.meta.get("thresholds") or {}
+    stated = ", ".join(f"{short_of(n)} {limits[n]:g} {quantity_column(n).unit}" for n in indices if n in limits)
+    table = Table("threshold-speeds", "Threshold speeds", f"Threshold speeds on the road, {data.name}",
+                  "Per road roughness, the lowest speed at which each ride index reaches its limit "
+                  f"({stated or 'limits not recorded'}), from the fitted surrogates, and the ride-limited "
+                  "speed (the lowest of them). In brackets: the uncertainty band where one was computed. "
+                  "≥: limit not reached up to the top of the studied speed range; <: limit already "
+                  "exceeded at the lowest studied speed.", cols, study=data.name,
+                  chart=Chart("Threshold speed vs roughness", label_of(rough) + f" [{cols[0].unit}]",
+                              "Speed [km/h]", 0, [i for i, c in enumerate(cols) if c.key.endswith("_speed_kmh")],
+                              x_log=True))
+    smin = _speed_min(data)
+    for r in rows:
+        cells = [cell(r.get(rough), cols[0])]
+        for name in indices:
+            entry = (r.get("limits") or {}).get(name) or {}
+            cells += _speed_cells(entry, smin, cols[len(cells)], cols[len(cells) + 1])
+        ride = {"speed_kmh": r.get("ride_limited_speed_kmh"), "status": r.get("status") or _ride_status(r)}
+        cells += _speed_cells(ride, smin, cols[-3], cols[-2])
+        cells.append(cell(short_of(r["limiting_index"]) if r.get("limiting_index") else None, cols[-1]))
+        table.add_row(cells)
+    return table
+
+
+def _ride_status(row: dict) -> str:
+    if row.get("ride_limited_speed_kmh") is None:
+        return "below_studied_range"
+    return "within_range" if row.get("limiting_index") else "above_studied_range"
+
+
+def _obstacle_table(data: StudyData, t: dict) -> Table:
+    size = t.get("size_name") or next((v for v in data.variables if v != SPEED), "size_m")
+    cols = [quantity_column(size), quantity_column("speed_kmh", "Rated speed"),
+            text_column("status", "Status", html=False)]
+    limit = t.get("limit_mps2", (data.meta.get("thresholds") or {}).get(SHOCK))
+    obstacle = "trench width" if data.study_type == "trench" else ("wall height" if data.study_type == "wall" else "size")
+    table = Table("threshold-speeds", "Threshold speeds", f"Obstacle-crossing rated speeds, {data.name}",
+                  f"Per {obstacle}, the speed at which the driver-seat shock peak y5 reaches "
+                  f"{'its limit' if limit is None else f'{limit:g} m/s²'}, from the fitted surrogate. "
+                  "In brackets: the uncertainty band where one was computed. ≥: limit not reached up to the "
+                  "top of the studied speed range; <: already exceeded at the lowest studied speed.",
+                  cols, study=data.name,
+                  chart=Chart(f"Rated speed vs {obstacle}", f"{label_of(size)} [{cols[0].unit}]",
+                              "Rated speed [km/h]", 0, [1]))
+    smin = _speed_min(data)
+    for r in (r for r in t.get("rows", []) if isinstance(r, dict)):
+        table.add_row([cell(r.get(size), cols[0]), *_speed_cells(r, smin, cols[1], cols[2])])
+    return table
+
+
+def _level(value: float) -> float:
+    """A design level rounded so that equal levels compare equal."""
+    return float(f"{value:.9g}")

@@ -1,0 +1,179 @@
+"""Static geometry of one track side: belt path, pin loop closure, body placement (no Exudyn).
+
+Everything is planar in the hull's x-z plane (x forward, z up, origin at the hull CoM) for the
+design static position. The pin loop is the convex hull of the "pin circles" of the sprocket,
+idler, road wheels and support rollers; it is traversed forward along the bottom run, up round
+the idler, backward along the top run and down round the sprocket, so a shoe's local z axis
+(chord x pin axis) always points into the loop, towards the wheels.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+from scipy.spatial import ConvexHull
+
+from study.config.vehicle import VehicleSpec
+
+
+@dataclass(frozen=True)
+class Circle:
+    """A wheel's pin circle in the x-z plane: centre (x, z) and radius of the pin line [m]."""
+
+    x: float
+    z: float
+    r: float
+
+
+@dataclass
+class SideGeometry:
+    """One side's design geometry, hull frame, x-z plane [m].
+
+    ``pins``: (N, 2) pin positions in loop order; ``idler_x``: idler axle x after loop closure;
+    ``wheels``: road wheel axles (6, 2); ``pivots``: arm pivots (6, 2); ``rollers``: (R, 2);
+    ``sprocket``: (2,); ``hub_radius``: sprocket hub rim radius carrying the pads.
+    """
+
+    pins: np.ndarray
+    idler_x: float
+    wheels: np.ndarray
+    pivots: np.ndarray
+    rollers: np.ndarray
+    sprocket: np.ndarray
+    hub_radius: float
+
+
+def wrap_radius(rim_radius: float, pad_radius: float, pitch: float) -> float:
+    """Pin-circle radius on a rim: pads at +-p/4 of each chord just touch the rim [m]."""
+    return math.sqrt((rim_radius + pad_radius) ** 2 + 3.0 * pitch ** 2 / 16.0)
+
+
+def hub_radius(spec: VehicleSpec) -> float:
+    """Rim radius of the sprocket hub under the pads of shoes seated on the pitch circle [m]."""
+    rp, p, t = spec.sprocket_pitch_radius_m, spec.track.pitch_m, spec.track
+    return math.sqrt(rp ** 2 - 3.0 * p ** 2 / 16.0) - t.pad_radius_m - spec.sprocket.hub_clearance_m
+
+
+def ground_clearance_height(spec: VehicleSpec) -> float:
+    """Height of the hull CoM above level ground in the design position [m]:
+    the bottom run's pads rest on the ground under the road wheels."""
+    rw, t = spec.road_wheels, spec.track
+    return -(rw.z_m - rw.radius_m - t.pad_radius_m) + t.pad_radius_m
+
+
+def arm_pivots(spec: VehicleSpec) -> np.ndarray:
+    """Arm pivot positions (count, 2): trailing arms, pivot ahead of and above the wheel [m]."""
+    s, rw = spec.suspension, spec.road_wheels
+    a = math.radians(s.static_arm_angle_deg)
+    x = np.asarray(rw.x_m) + s.arm_length_m * math.cos(a)
+    return np.column_stack([x, np.full_like(x, rw.z_m + s.arm_length_m * math.sin(a))])
+
+
+def _circles(spec: VehicleSpec, idler_x: float) -> list[Circle]:
+    t, p = spec.track, spec.track.pitch_m
+    c = [Circle(spec.sprocket.x_m, spec.sprocket.z_m, spec.sprocket_pitch_radius_m),
+         Circle(idler_x, spec.idler.z_m, wrap_radius(spec.idler.radius_m, t.pad_radius_m, p))]
+    c += [Circle(x, spec.road_wheels.z_m, spec.road_wheels.radius_m + t.pad_radius_m) for x in spec.road_wheels.x_m]
+    r = wrap_radius(spec.support_rollers.radius_m, t.pad_radius_m, p)
+    c += [Circle(x, spec.support_rollers.z_m, r) for x in spec.support_rollers.x_m]
+    return c
+
+
+def belt_path(circles: list[Circle], points_per_circle: int = 1440) -> np.ndarray:
+    """Closed convex polyline (M, 2) around the circles, counter-clockwise in (x, z), starting at
+    the lowest point under the first road wheel... exactly: at the vertex with the smallest z
+    (ties: largest x) [m]."""
+    phi = np.linspace(0.0, 2.0 * np.pi, points_per_circle, endpoint=False)
+    pts = np.concatenate([np.column_stack([c.x + c.r * np.cos(phi), c.z + c.r * np.sin(phi)]) for c in circles])
+    hull = ConvexHull(pts)
+    poly = pts[hull.vertices]  # counter-clockwise for 2-D input
+    start = np.lexsort((-poly[:, 0], np.round(poly[:, 1], 9)))[0]
+    return np.roll(poly, -start, axis=0)
+
+
+def place_pins(path: np.ndarray, pitch: float, count: int) -> tuple[np.ndarray, float]:
+    """Walk ``count`` chords of length ``pitch`` along the closed ``path``.
+
+    Returns the pins (count, 2) and the closure residual: the arc length from the last chord's end
+    back to the start, signed (positive: the chain is too short for the path) [m].
+    """
+    closed = np.vstack([path, path[:1]])
+    seg = np.diff(closed, axis=0)
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(seg[:, 0], seg[:, 1]))])
+    total = s[-1]
+
+    def point(arc: float) -> np.ndarray:
+        arc = arc % total
+        i = min(np.searchsorted(s, arc, side="right") - 1, len(seg) - 1)
+        return closed[i] + seg[i] * ((arc - s[i]) / max(s[i + 1] - s[i], 1e-15))
+
+    pins = np.empty((count, 2))
+    arc = 0.0
+    pins[0] = point(0.0)
+    for k in range(1, count + 1):
+        p0 = pins[k - 1]
+        lo, hi = arc, arc + 1.5 * pitch
+        arc = brentq(lambda a: np.linalg.norm(point(a) - p0) - pitch, lo + 1e-9, hi, xtol=1e-10)
+        if k < count:
+            pins[k] = point(arc)
+    return pins, total - arc
+
+
+def side_geometry(spec: VehicleSpec) -> SideGeometry:
+    """Close the pin loop by moving the idler along x (the tensioner) and place every body."""
+    t = spec.track
+
+    def residual(x: float) -> float:
+        return place_pins(belt_path(_circles(spec, x)), t.pitch_m, t.shoes)[1]
+
+    x0 = spec.idler.x_m
+    lo, hi = x0 - 0.5, x0 + 0.5
+    if residual(lo) * residual(hi) > 0:
+        raise ValueError(f"track of {t.shoes} shoes x {t.pitch_m} m cannot be closed by moving the idler "
+                         f"within +-0.5 m of x = {x0} m")
+    idler_x = brentq(residual, lo, hi, xtol=1e-7)
+    pins, _ = place_pins(belt_path(_circles(spec, idler_x)), t.pitch_m, t.shoes)
+    rw = spec.road_wheels
+    return SideGeometry(
+        pins=pins, idler_x=idler_x,
+        wheels=np.column_stack([rw.x_m, np.full(rw.count, rw.z_m)]),
+        pivots=arm_pivots(spec),
+        rollers=np.column_stack([spec.support_rollers.x_m, np.full(len(spec.support_rollers.x_m), spec.support_rollers.z_m)]),
+        sprocket=np.array([spec.sprocket.x_m, spec.sprocket.z_m]),
+        hub_radius=hub_radius(spec))
+
+
+def shoe_frames(pins: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Shoe centres (N, 2) at chord midpoints and pitch angles (N,) [rad] about the hull y axis.
+
+    Shoe i spans pin i to pin i+1; its rotation is R_y(angle) with local x along the chord.
+    """
+    nxt = np.roll(pins, -1, axis=0)
+    d = nxt - pins
+    return 0.5 * (pins + nxt), np.arctan2(-d[:, 1], d[:, 0])
+
+
+def vehicle_com_x(spec: VehicleSpec, geo: SideGeometry) -> float:
+    """Horizontal position of the whole vehicle's CoM in the hull frame, design position [m]."""
+    rw, s = spec.road_wheels, spec.suspension
+    centres, _ = shoe_frames(geo.pins)
+    m = [spec.hull.mass_kg]
+    x = [0.0]
+    side = ([(rw.mass_kg, xw) for xw in geo.wheels[:, 0]]
+            + [(s.arm_mass_kg, 0.5 * (xw + xp)) for xw, xp in zip(geo.wheels[:, 0], geo.pivots[:, 0])]
+            + [(spec.sprocket.mass_kg, geo.sprocket[0]), (spec.idler.mass_kg, geo.idler_x)]
+            + [(spec.support_rollers.mass_kg, xr) for xr in geo.rollers[:, 0]]
+            + [(spec.track.mass_kg, xc) for xc in centres[:, 0]])
+    for mi, xi in side:
+        m.append(2 * mi)
+        x.append(xi)
+    m, x = np.asarray(m), np.asarray(x)
+    return float(np.sum(m * x) / np.sum(m))
+
+
+def static_trench_width(spec: VehicleSpec, geo: SideGeometry) -> float:
+    """Static trench method: min horizontal distance CoM -> sprocket axle, CoM -> idler axle [m]."""
+    xc = vehicle_com_x(spec, geo)
+    return min(abs(xc - geo.sprocket[0]), abs(geo.idler_x - xc))
