@@ -14,11 +14,14 @@ Speeds are in km/h. Models are fitted estimators with ``predict(X)`` (and, for a
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from typing import Callable, Sequence
 
 import numpy as np
 from scipy.optimize import brentq
+
+from study.metrics.indices import THRESHOLDS
+from study.metrics.shock import SHOCK_LIMIT_MPS2
 
 WITHIN_RANGE = "within_range"
 ABOVE_STUDIED_RANGE = "above_studied_range"
@@ -27,15 +30,10 @@ BELOW_STUDIED_RANGE = "below_studied_range"
 #: The paper's ride thresholds (section 1): driver total weighted RMS 1 m/s^2, driver vertical
 #: weighted RMS 0.69 m/s^2 (6 W absorbed power), RMS dynamic travel of road wheel 1 0.12 m,
 #: gunner total weighted RMS 0.75 m/s^2.
-RIDE_THRESHOLDS = {
-    "y1_driver_av_mps2": 1.0,
-    "y2_driver_awz_mps2": 0.69,
-    "y3_travel_rms_m": 0.12,
-    "y4_gunner_av_mps2": 0.75,
-}
+RIDE_THRESHOLDS = {name: THRESHOLDS[name] for name in
+                   ("y1_driver_av_mps2", "y2_driver_awz_mps2", "y3_travel_rms_m", "y4_gunner_av_mps2")}
 #: Obstacle shock limit on the 30 Hz low-passed driver-seat peak, as the paper writes it [m/s^2]
 #: (2.5 g would be 24.52 m/s^2).
-SHOCK_LIMIT_MPS2 = 25.0
 
 SpeedFunction = Callable[[np.ndarray], np.ndarray]
 
@@ -152,6 +150,24 @@ def obstacle_rated_speeds(model, sizes: Sequence[float], speed_range: tuple[floa
             for size in sizes]
 
 
+def ride_document(rows: Sequence[RideLimitRow], roughness_name: str = "gd_n0_m3") -> dict:
+    """``thresholds.json`` of a road study, in the shape the report reads: ``kind``,
+    ``roughness_name`` and per row the roughness, ``limits`` (index -> threshold result),
+    ``ride_limited_speed_kmh``, ``status``, ``limiting_index`` and the band."""
+    return {"kind": "ride", "roughness_name": roughness_name, "rows": [
+        {roughness_name: row.roughness, "limits": {name: asdict(r) for name, r in row.by_index.items()},
+         "ride_limited_speed_kmh": row.speed_kmh, "status": row.status, "limiting_index": row.limiting_index,
+         "speed_low_kmh": row.speed_low_kmh, "speed_high_kmh": row.speed_high_kmh}
+        for row in rows]}
+
+
+def obstacle_document(rows: Sequence[ObstacleRow], size_name: str, limit_mps2: float = SHOCK_LIMIT_MPS2) -> dict:
+    """``thresholds.json`` of a trench or wall study: ``kind``, ``size_name``, ``limit_mps2`` and per
+    row the size with its threshold result."""
+    return {"kind": "obstacle", "size_name": size_name, "limit_mps2": limit_mps2,
+            "rows": [{size_name: row.size, **asdict(row.result)} for row in rows]}
+
+
 def _model_threshold(model, other_value: float, speed_range, limit: float, input_names, speed_input: str,
                      n_grid: int, k_sigma: float | None, ensemble: Sequence) -> ThresholdResult:
     """Threshold speed of a two-input model with its non-speed input held at ``other_value``."""
@@ -171,9 +187,10 @@ def _model_threshold(model, other_value: float, speed_range, limit: float, input
     def std_along(speeds):
         return np.asarray(model.predict(points(np.atleast_1d(speeds)), return_std=True)[1])
 
+    # an ensemble, when given, is the band; otherwise the model's own predictive std
     band = {"ensemble_fns": [along(member) for member in ensemble]}
-    if k_sigma is not None:
-        band.update(std_fn=std_along, k_sigma=k_sigma)
+    if k_sigma is not None and not ensemble:
+        band = {"std_fn": std_along, "k_sigma": k_sigma}
     return threshold_speed(along(model), speed_range, limit, n_grid, **band)
 
 

@@ -23,7 +23,7 @@ suspension:
   arm_length_m: 0.45             # [assumed]
   arm_mass_kg: 110.0             # [assumed]
   static_arm_angle_deg: 30.0     # [assumed] below horizontal at static load
-  installation_angle_deg: 48.4   # [derived] static angle + static torque / k (see tests/unit/test_vehicle_spec.py)
+  installation_angle_deg: 46.4   # [derived] static angle + static torque / k (see tests/unit/test_vehicle_spec.py)
   damper_nmsprad: [3000.0, 2500.0, 1500.0, 1500.0, 2500.0, 3000.0]  # [assumed] bounce damping ratio ~0.25
   design_travel_m: 0.36          # [paper] design dynamic travel of the road wheel
   bump_stop_stiffness_npm: 5.0e7 # [assumed] stiff one-sided stop contact

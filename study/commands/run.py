@@ -20,7 +20,7 @@ import sys
 import traceback
 from pathlib import Path
 
-from study.errors import EXIT_OK, EXIT_RUNTIME, InputError
+from study.errors import EXIT_OK, EXIT_RUNTIME, InputError, Problem
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -42,12 +42,12 @@ def run(args: argparse.Namespace) -> int:
     from study.execution.runner import StudyRunError, run_study
 
     if args.jobs is not None and args.jobs < 1:
-        raise InputError(f"--jobs must be at least 1, not {args.jobs}")
+        raise InputError(Problem("--jobs", 0, 0, "jobs", f"must be at least 1 (got {args.jobs})"))
     if args.dask is not None:
         try:
             parse_dask_address(args.dask)
         except ValueError as exc:
-            raise InputError(f"--dask: {exc}") from None
+            raise InputError(Problem("--dask", 0, 0, "dask", str(exc))) from None
     loaded = load_study(args.study)
     out = Path(args.out) if args.out else Path("reports") / loaded.study.name
     previous = signal.signal(signal.SIGTERM, _interrupt)  # a batch system's stop: like Ctrl-C

@@ -112,12 +112,19 @@ def load_run_file(path: str | Path) -> tuple[RunScenarioFile, SourceDoc]:
     return validate(RunScenarioFile, doc), doc
 
 
-def resolve_run(run_file: RunScenarioFile, doc: SourceDoc, overrides: dict[str, Any] | None = None) -> RunScenario:
-    """Resolve a run file: load its vehicle (path relative to the file), apply dotted-path overrides."""
-    vehicle_path = (doc.path.parent / run_file.vehicle)
+def resolve_vehicle(run_file: RunScenarioFile, doc: SourceDoc) -> VehicleSpec:
+    """Load the vehicle file a run file names (path relative to the run file)."""
+    vehicle_path = doc.path.parent / run_file.vehicle
     if not vehicle_path.is_file():
         raise InputError(doc.problem("vehicle", f"vehicle file not found: {vehicle_path}"))
-    vehicle = load_vehicle(vehicle_path)
+    return load_vehicle(vehicle_path)
+
+
+def resolve_run(run_file: RunScenarioFile, doc: SourceDoc, overrides: dict[str, Any] | None = None,
+                vehicle: VehicleSpec | None = None) -> RunScenario:
+    """Resolve a run file: load its vehicle (unless given), apply dotted-path overrides."""
+    if vehicle is None:
+        vehicle = resolve_vehicle(run_file, doc)
     data = run_file.model_dump(exclude={"vehicle"}, exclude_unset=False)
     for dotted, value in (overrides or {}).items():
         set_dotted(data, dotted, value)
@@ -151,11 +158,13 @@ class LoadedStudy:
     doc: SourceDoc
     base: RunScenarioFile
     base_doc: SourceDoc
+    vehicle: VehicleSpec
 
     def scenario_for(self, point: dict[str, float]) -> RunScenario:
         """The run scenario of one design point (``{variable name: value}``)."""
         by_name = {v.name: v.path for v in self.study.variables}
-        return resolve_run(self.base, self.base_doc, {by_name[k]: float(v) for k, v in point.items()})
+        return resolve_run(self.base, self.base_doc, {by_name[k]: float(v) for k, v in point.items()},
+                           vehicle=self.vehicle)
 
 
 def load_study(path: str | Path) -> LoadedStudy:
@@ -166,7 +175,7 @@ def load_study(path: str | Path) -> LoadedStudy:
     if not base_path.is_file():
         raise InputError(doc.problem("base", f"base run scenario not found: {base_path}"))
     base, base_doc = load_run_file(base_path)
-    loaded = LoadedStudy(study, doc, base, base_doc)
+    loaded = LoadedStudy(study, doc, base, base_doc, resolve_vehicle(base, base_doc))
     base_data = base.model_dump()
     problems = []
     for i, var in enumerate(study.variables):
@@ -230,10 +239,14 @@ def _plain(node: Any) -> Any:
     return copy.copy(node)
 
 
+_PLAIN_TAGS = {f"tag:yaml.org,2002:{t}" for t in ("str", "int", "float", "bool", "null", "map", "seq")}
+
+
 def _tagged_nodes(node: Any, loc: tuple):
+    """(loc, tag) of every node carrying an explicit tag other than the plain core types."""
     tag = getattr(node, "tag", None)
     tag_value = getattr(tag, "value", tag) if tag is not None else None
-    if tag_value and isinstance(tag_value, str) and tag_value.startswith("!") and not tag_value.startswith("tag:yaml.org,2002:"):
+    if isinstance(tag_value, str) and tag_value not in _PLAIN_TAGS:
         yield loc, tag_value
     if isinstance(node, dict):
         for k, v in node.items():

@@ -10,6 +10,7 @@ from typing import Literal, Optional
 from pydantic import Field, field_validator, model_validator
 
 from study.config.base import StrictModel
+from study.metrics.indices import THRESHOLDS
 
 RESPONSE_NAMES = (
     "y1_driver_av_mps2",
@@ -20,17 +21,10 @@ RESPONSE_NAMES = (
     "driver_absorbed_power_w",
 )
 
-#: The paper's thresholds (section 1): comfort 1 m/s^2, absorbed-power-derived 0.69 m/s^2,
-#: travel 0.12 m (a third of the 0.36 m design travel), gunner 0.75 m/s^2, shock 25 m/s^2; 6 W.
-PAPER_THRESHOLDS = {
-    "y1_driver_av_mps2": 1.0,
-    "y2_driver_awz_mps2": 0.69,
-    "y3_travel_rms_m": 0.12,
-    "y4_gunner_av_mps2": 0.75,
-    "y5_shock_peak_mps2": 25.0,
-    "driver_absorbed_power_w": 6.0,
-}
+#: The paper's thresholds (section 1), one source: study.metrics.indices.THRESHOLDS.
+PAPER_THRESHOLDS = dict(THRESHOLDS)
 
+#: Surrogate names, in the order of preference when scores tie (simplest first).
 SURROGATE_NAMES = ("prsm", "kriging", "rbfnn")
 
 

@@ -163,6 +163,8 @@ class Drive(StrictModel):
         ..., ge=0, description="Integral gain: total tractive force per integrated speed error [N/m].")
     yaw_gain_nmprad: float = Field(..., ge=0, description="Left/right torque difference per yaw angle error [N m/rad].")
     yaw_rate_gain_nmsprad: float = Field(..., ge=0, description="Left/right torque difference per yaw rate [N m s/rad].")
+    lane_gain_radpm: float = Field(
+        0.02, ge=0, description="Heading correction per metre of lateral drift from the start line (driver) [rad/m].")
     torque_filter_s: float = Field(0.02, gt=0, description="Time constant of the first-order torque filter [s].")
     bearing_damping_nmsprad: float = Field(
         50.0, ge=0, description="Viscous bearing damping of every wheel, roller and sprocket about its axle [N m s/rad].")

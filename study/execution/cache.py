@@ -6,8 +6,9 @@ A run's key is the sha256 of the canonical JSON (sorted keys, no spaces) of::
      "evaluation": <evaluation settings, e.g. {"start_s": 0.5}>,
      "model_version": study.MODEL_VERSION}
 
-so a change in the scenario, in the evaluation window or in the model version gives a new run,
-and nothing else does. The folder is ``runs/<first 16 hex digits of the key>/`` and holds:
+so any change in the resolved scenario (its ``name`` and ``description`` texts and the vehicle's
+included), in the evaluation window or in the model version gives a new run, and nothing else
+does. The folder is ``runs/<first 16 hex digits of the key>/`` and holds:
 
 - ``scenario.json``: the resolved scenario (what was simulated);
 - ``run.log``: the run's log;
@@ -30,6 +31,8 @@ from study.results import _atomic_write
 SCENARIO_FILE = "scenario.json"
 RECORD_FILE = "responses.json"
 LOG_FILE = "run.log"
+#: What :meth:`study.results.RunResult.write` writes.
+RESULT_FILES = ("timeseries.csv", "summary.json")
 
 #: Hex digits of the key used as the folder name (64 bits).
 FOLDER_KEY_LENGTH = 16
@@ -42,8 +45,21 @@ def canonical_json(obj: Any) -> str:
 
 def run_key(scenario: dict, evaluation: dict, model_version: str = MODEL_VERSION) -> str:
     """The full sha256 hex key of one run (see the module docstring)."""
-    payload = {"scenario": scenario, "evaluation": evaluation, "model_version": model_version}
+    payload = {"scenario": physical_content(scenario), "evaluation": evaluation, "model_version": model_version}
     return hashlib.sha256(canonical_json(payload).encode("ascii")).hexdigest()
+
+
+#: Keys that name or describe a scenario or vehicle without changing its physics: left out of the key,
+#: so fixing a typo in a description does not rerun a study.
+DESCRIPTIVE_KEYS = ("name", "description")
+
+
+def physical_content(scenario: dict) -> dict:
+    """The scenario without its descriptive texts (top level and vehicle)."""
+    content = {k: v for k, v in scenario.items() if k not in DESCRIPTIVE_KEYS}
+    if isinstance(content.get("vehicle"), dict):
+        content["vehicle"] = {k: v for k, v in content["vehicle"].items() if k not in DESCRIPTIVE_KEYS}
+    return content
 
 
 def run_folder(runs_root: str | Path, key: str) -> Path:
@@ -68,9 +84,11 @@ def write_record(folder: str | Path, record: dict) -> None:
     write_json(Path(folder) / RECORD_FILE, record)
 
 
-def clear_record(folder: str | Path) -> None:
-    """Remove the finished-run marker before a run is (re)computed."""
-    (Path(folder) / RECORD_FILE).unlink(missing_ok=True)
+def clear_results(folder: str | Path) -> None:
+    """Remove the finished-run marker, then the results, before a run is (re)computed: a rerun
+    that fails early leaves no result of the run before it."""
+    for name in (RECORD_FILE, *RESULT_FILES):
+        (Path(folder) / name).unlink(missing_ok=True)
 
 
 def needs_run(record: dict | None, retry_failed: bool = False, force: bool = False) -> bool:

@@ -31,7 +31,8 @@ EXECUTORS = ("serial", "processes", "dask")
 
 
 class ExecutorLost(RuntimeError):
-    """The executor cancelled work it was given (e.g. the Dask scheduler went away)."""
+    """The executor cannot run the study: no connection to the scheduler, workers that cannot
+    start, or work cancelled by the executor itself (e.g. the Dask scheduler went away)."""
 
 
 class SerialExecutor(Executor):
@@ -209,6 +210,8 @@ def run_tasks(backend: Backend, tasks: Iterable[Task],
     :class:`ExecutorLost` is raised when the executor cancels a task itself.
     """
     queue = deque(tasks)
+    if not queue:
+        return  # nothing to do: start no workers
     suspects: deque[Task] = deque()  # in flight when a pool broke: rerun one at a time
     in_flight: dict[Future, Task] = {}
     alone: Task | None = None  # the suspect now running by itself

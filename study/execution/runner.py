@@ -5,7 +5,8 @@ Study folder (``out_dir``)::
     runs/<key>/     one folder per run (see study.execution.cache)
     table.csv       the training points, in design order
     test.csv        the test points, in their drawn order
-    study.json      provenance: the study, its source files, seeds, versions, run counts, status
+    study.json      provenance: the study, its source files, seeds, versions, run counts, and
+                    status (running | interrupted | stopped | finished)
 
 Both tables have the columns ``point`` (1-based row number), the design variables in study order
 (their units in their names), the responses :data:`TABLE_RESPONSES` (empty when not computed),
@@ -28,6 +29,7 @@ import hashlib
 import io
 import logging
 import math
+import numbers
 import platform
 import sys
 import time
@@ -42,7 +44,8 @@ from study import MODEL_VERSION, __version__
 from study.config.scenario import RunScenario
 from study.config.study_file import RESPONSE_NAMES, StudyFile
 from study.doe import make_design, make_test_points
-from study.execution.cache import (LOG_FILE, SCENARIO_FILE, clear_record, needs_run, read_record, run_folder,
+from study.errors import InputError, Problem
+from study.execution.cache import (LOG_FILE, SCENARIO_FILE, clear_results, needs_run, read_record, run_folder,
                                    run_key, write_json, write_record, write_text)
 from study.execution.executors import ExecutorLost, Task, make_backend, run_tasks
 from study.results import OUTCOMES, RunResult
@@ -59,6 +62,9 @@ SHOCK_RESPONSE = "y5_shock_peak_mps2"
 
 #: Distributions whose versions study.json records (absent ones as null).
 RECORDED_PACKAGES = ("numpy", "scipy", "exudyn", "scikit-learn", "pydantic", "dask", "distributed")
+
+#: Runs that are not completed listed by :meth:`StudyRunSummary.text`.
+MAX_LISTED_FAILURES = 20
 
 SimulateFn = Callable[..., RunResult]
 ResponsesFn = Callable[[dict, dict], dict]
@@ -98,7 +104,9 @@ class StudyRunSummary:
         lines = [f"{self.training} training + {self.test} test points: {counts}; "
                  f"{self.computed} runs computed, {self.cached} from cache, {self.wall_time_s:.1f} s",
                  f"tables: {self.study_dir / TABLE_FILE}, {self.study_dir / TEST_FILE}"]
-        lines += [f"  {line}" for line in self.failures]
+        lines += [f"  {line}" for line in self.failures[:MAX_LISTED_FAILURES]]
+        if len(self.failures) > MAX_LISTED_FAILURES:
+            lines.append(f"  ... and {len(self.failures) - MAX_LISTED_FAILURES} more (see the tables)")
         return "\n".join(lines)
 
 
@@ -122,9 +130,10 @@ def run_study(loaded: StudySource, out_dir: str | Path, executor: str = "process
     functions (they are pickled by name). ``retry_failed`` reruns failed runs, ``force`` every run.
     ``progress``: a progress bar on a terminal.
 
-    Raises :class:`~study.errors.InputError` for a point giving an invalid scenario (before any
-    run), ``ValueError`` for bad executor arguments, :class:`StudyRunError` when the study cannot
-    run; KeyboardInterrupt stops the workers, keeps every finished run and propagates.
+    Raises :class:`~study.errors.InputError` for a point giving an invalid scenario or test points
+    that do not fit in the box (before any run), ``ValueError`` for bad executor arguments,
+    :class:`StudyRunError` when the study cannot run; KeyboardInterrupt stops the workers, keeps
+    every finished run and propagates.
     """
     started = time.time()
     study = loaded.study
@@ -135,43 +144,47 @@ def run_study(loaded: StudySource, out_dir: str | Path, executor: str = "process
     evaluation = {"start_s": float(study.report.evaluation_start_s)}
 
     training = make_design(study)
-    test = make_test_points(study, training)
-    runs: dict[str, _Run] = {}
-    keys = {}
-    for table, points in (("training", training), ("test", test)):
-        keys[table] = [_plan(loaded.scenario_for(p), evaluation, out / RUNS_DIR, runs) for p in points]
+    try:
+        test = make_test_points(study, training)
+    except ValueError as exc:
+        raise InputError(_problem(loaded, "test_points.count", str(exc))) from None
+    runs, keys = _plan(loaded, {"training": training, "test": test}, evaluation, out / RUNS_DIR)
     records = {key: read_record(run.folder, key) for key, run in runs.items()}
     todo = [run for run in runs.values() if needs_run(records[run.key], retry_failed, force)]
     todo.sort(key=lambda run: -(run.scenario.settle_s + run.scenario.drive_time_s))
     computed = {run.key for run in todo}
+    records.update(dict.fromkeys(computed))  # pending until recomputed
+    fresh: set[str] = set()  # runs computed so far by this call
 
     provenance = _provenance(loaded, evaluation, started)
     write_json(out / STUDY_JSON, dict(provenance, status="running", executor=backend.describe()))
     tasks = [Task(run.key, execute_run, (run.scenario, run.key, str(run.folder), evaluation, simulate_fn,
                                          responses_fn)) for run in todo]
-    with _Progress(study.name, len(runs), records, computed, enabled=progress) as bar:
+    with _Progress(study.name, len(runs), records, enabled=progress) as bar:
         def on_result(task: Task, record: dict | None, error: str | None) -> None:
             run = runs[task.id]
             if error is not None or read_record(run.folder, run.key) is None:
                 record = record or _failure_record(run.key, error)
                 _save_record(run, record)  # died worker, or a worker without the shared folder
             records[run.key] = record
+            fresh.add(run.key)
             bar.update(record)
 
         try:
             run_tasks(backend, tasks, on_result)
-        except KeyboardInterrupt:
-            write_json(out / STUDY_JSON, dict(provenance, status="interrupted", executor=backend.describe(),
-                                              runs=_run_counts(keys, records, computed)))
+        except (KeyboardInterrupt, ExecutorLost) as exc:
+            status = "interrupted" if isinstance(exc, KeyboardInterrupt) else "stopped"
+            write_json(out / STUDY_JSON, dict(provenance, status=status, executor=backend.describe(),
+                                              runs=_run_counts(keys, records, computed, fresh)))
+            if isinstance(exc, ExecutorLost):
+                raise StudyRunError(str(exc)) from exc
             raise
-        except ExecutorLost as exc:
-            raise StudyRunError(str(exc)) from exc
 
     write_text(out / TABLE_FILE, _table_text(study, training, keys["training"], records))
     write_text(out / TEST_FILE, _table_text(study, test, keys["test"], records))
-    counts = _run_counts(keys, records, computed)
+    counts = _run_counts(keys, records, computed, fresh)
     write_json(out / STUDY_JSON, dict(provenance, status="finished", runs=counts, executor=backend.describe(),
-                                      finished_utc=_utc_now(), wall_time_s=round(time.time() - started, 3)))
+                                      finished=_utc_now(), wall_time_s=round(time.time() - started, 3)))
     outcomes = {o: counts["training"][o] + counts["test"][o] for o in OUTCOMES}
     return StudyRunSummary(out, len(training), len(test), len(computed), len(runs) - len(computed),
                            outcomes, _failure_lines(keys, records), time.time() - started)
@@ -188,7 +201,7 @@ def execute_run(scenario: RunScenario, key: str, folder: str, evaluation: dict,
     """
     path = Path(folder)
     path.mkdir(parents=True, exist_ok=True)
-    clear_record(path)
+    clear_results(path)
     write_json(path / SCENARIO_FILE, scenario.model_dump(mode="json"))
     start = time.perf_counter()
     with _run_log(path / LOG_FILE) as log:
@@ -231,11 +244,19 @@ def _default_responses() -> ResponsesFn:
     return metrics_responses
 
 
-def _plan(scenario: RunScenario, evaluation: dict, runs_root: Path, runs: dict[str, _Run]) -> str:
-    """Add the run of ``scenario`` to ``runs`` (once per key); return its key."""
-    key = run_key(scenario.model_dump(mode="json"), evaluation)
-    runs.setdefault(key, _Run(key, run_folder(runs_root, key), scenario))
-    return key
+def _plan(loaded: StudySource, tables: dict[str, list[dict]], evaluation: dict,
+          runs_root: Path) -> tuple[dict[str, _Run], dict[str, list[str]]]:
+    """The runs of every point (one per distinct key) and each table's keys, row by row."""
+    runs: dict[str, _Run] = {}
+    keys: dict[str, list[str]] = {}
+    for table, points in tables.items():
+        keys[table] = []
+        for point in points:
+            scenario = loaded.scenario_for(point)
+            key = run_key(scenario.model_dump(mode="json"), evaluation)
+            runs.setdefault(key, _Run(key, run_folder(runs_root, key), scenario))
+            keys[table].append(key)
+    return runs, keys
 
 
 def _evaluate(result: RunResult, evaluation: dict, responses_fn: ResponsesFn,
@@ -252,7 +273,7 @@ def _evaluate(result: RunResult, evaluation: dict, responses_fn: ResponsesFn,
             return "failed", why, {}
         return result.outcome, f"{result.reason}; {why}", {}
     responses = {k: float(v) for k, v in values.items()
-                 if isinstance(v, (int, float)) and math.isfinite(float(v))}
+                 if isinstance(v, numbers.Real) and math.isfinite(float(v))}
     if result.outcome == "not_passed":
         responses = {k: v for k, v in responses.items() if k == SHOCK_RESPONSE}
     return result.outcome, result.reason, responses
@@ -316,17 +337,18 @@ def _number(x: Any) -> str:
     return "" if x is None else repr(float(x))
 
 
-def _run_counts(keys: dict[str, list[str]], records: dict[str, dict | None], computed: set[str]) -> dict:
-    """Rows by outcome per table (unfinished rows as ``pending``), and the unique runs computed."""
+def _run_counts(keys: dict[str, list[str]], records: dict[str, dict | None], computed: set[str],
+                fresh: set[str]) -> dict:
+    """Rows by outcome per table (unfinished rows as ``pending``); unique runs, those computed by
+    this call (``fresh``) and those taken from the cache (not in ``computed``)."""
     counts: dict[str, Any] = {}
     for table, table_keys in keys.items():
         by_outcome = dict.fromkeys((*OUTCOMES, "pending"), 0)
         for key in table_keys:
             by_outcome[records[key]["outcome"] if records.get(key) else "pending"] += 1
         counts[table] = by_outcome
-    finished = {k for k in computed if records.get(k)}
     counts["unique_runs"] = len(records)
-    counts["computed"] = len(finished)
+    counts["computed"] = len(fresh)
     counts["cached"] = len(records) - len(computed)
     return counts
 
@@ -342,24 +364,33 @@ def _failure_lines(keys: dict[str, list[str]], records: dict[str, dict]) -> list
 
 
 def _provenance(loaded: StudySource, evaluation: dict, started: float) -> dict:
+    """The fixed part of study.json: the study file's fields (``kind`` aside), its source files and
+    their sha256, the seeds, the evaluation settings, the versions. The report reads ``name``,
+    ``study_type``, ``variables``, ``responses``, ``design``, ``surrogates``, ``report``,
+    ``study_file``, ``study_sha256``, ``created``, ``model_version`` and ``package_versions``."""
     study = loaded.study
-    sources = {}
-    for name, attr in (("study_file", "doc"), ("base_file", "base_doc")):
+    meta = study.model_dump(mode="json", exclude={"kind"})
+    for prefix, attr in (("study", "doc"), ("base", "base_doc")):
         path = getattr(getattr(loaded, attr, None), "path", None)
-        if path is not None:
-            sources[name] = {"path": str(Path(path).resolve()), "sha256": hashlib.sha256(Path(path).read_bytes()).hexdigest()}
-    versions = {"python": platform.python_version(), "study": __version__}
+        meta[f"{prefix}_file"] = str(Path(path).resolve()) if path is not None else None
+        meta[f"{prefix}_sha256"] = hashlib.sha256(Path(path).read_bytes()).hexdigest() if path is not None else None
+    versions = {"python": platform.python_version(), "tracked-ride-workbench": __version__}
     for package in RECORDED_PACKAGES:
         try:
             versions[package] = metadata.version(package)
         except metadata.PackageNotFoundError:
             versions[package] = None
-    return {**study.model_dump(mode="json"),
-            "seeds": {"design": study.design.seed, "test_points": study.test_points.seed},
-            "sources": sources, "evaluation": evaluation, "model_version": MODEL_VERSION, "versions": versions,
+    return {**meta, "seeds": {"design": study.design.seed, "test_points": study.test_points.seed},
+            "evaluation": evaluation, "model_version": MODEL_VERSION, "package_versions": versions,
             "platform": platform.platform(), "command": sys.argv,
-            "created_utc": datetime.fromtimestamp(started, timezone.utc).isoformat(timespec="seconds"),
+            "created": datetime.fromtimestamp(started, timezone.utc).isoformat(timespec="seconds"),
             "tables": {"training": TABLE_FILE, "test": TEST_FILE}}
+
+
+def _problem(loaded: StudySource, field: str, message: str) -> Problem | str:
+    """A problem at ``field`` of the study file when its position is known, else the message."""
+    doc = getattr(loaded, "doc", None)
+    return doc.problem(field, message) if doc is not None else f"{field}: {message}"
 
 
 def _utc_now() -> str:
@@ -370,12 +401,13 @@ class _Progress:
     """tqdm bar of finished runs / all runs, with failures and the expected finish time; silent when
     disabled or when stderr is not a terminal."""
 
-    def __init__(self, name: str, total: int, records: dict, computed: set, enabled: bool):
+    def __init__(self, name: str, total: int, records: dict[str, dict | None], enabled: bool):
         from tqdm import tqdm
 
-        cached = total - len(computed)
-        self.failed = sum(1 for k, r in records.items() if r and k not in computed and r["outcome"] == "failed")
-        self.remaining = len(computed)
+        finished = [r for r in records.values() if r is not None]
+        cached = len(finished)
+        self.failed = sum(r["outcome"] == "failed" for r in finished)
+        self.remaining = total - cached
         self.done = 0
         self.started = time.monotonic()
         self.bar = tqdm(total=total, initial=cached, desc=name, unit="run", dynamic_ncols=True,

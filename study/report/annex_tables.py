@@ -6,6 +6,7 @@ import json
 import statistics
 
 from study.report.inputs import StudyData
+from study.report.study_tables import rel_rmse_formula
 from study.report.tables import Cell, Column, Table, cell, label_of, quantity_column, text_column, unit_of
 
 #: Passability numbers the paper states (section 5.1), m, by (group, key) of passability.json.
@@ -21,7 +22,8 @@ PASSABILITY_LABELS = {
     ("wall", "stage2_m"): "Wall height, second stage (trim angle)",
     ("wall", "simulated_limit_m"): "Wall height, largest passed in simulation",
 }
-OBSTACLE_TERRAINS = ("platform", "trench", "wall", "obstacle")
+#: Terrain types (study.config.terrain) of obstacle cases, shown in Table 13 rather than 11 and 12.
+OBSTACLE_TERRAINS = ("platform", "trench", "wall", "trapezoid", "half_round", "obstacle")
 CHANNEL_LABELS = {"ax_mps2": "a_x (longitudinal)", "ay_mps2": "a_y (lateral)", "az_mps2": "a_z (vertical)"}
 NO_MEASUREMENT = "no measurement was supplied: simulated values only"
 #: The model size the paper states (section 2.1).
@@ -107,7 +109,8 @@ def _verification_table(data: StudyData, cases: list[dict], number: str, what: s
              "hz": ("dominant_hz", "dominant frequency", "sim_dominant_hz", "meas_dominant_hz")}
     for part in parts:
         key, label, _, _ = specs[part]
-        cols += [quantity_column(f"sim_{key}", f"Simulated {label}"), quantity_column(f"meas_{key}", f"Measured {label}"),
+        cols += [quantity_column(f"sim_{key}", f"Simulated {label}"),
+                 quantity_column(f"meas_{key}", f"Measured {label}"),
                  Column(f"diff_{key}_pct", f"Difference {label}", "%", ".1f", "0.0")]
         if part == "rms":
             for c in cols[-3:-1]:
@@ -196,7 +199,8 @@ def model_summary_table(data: StudyData) -> Table | None:
         return None
     cols = [text_column("quantity", "Quantity"), text_column("value", "This model"), text_column("paper", "Paper")]
     table = Table("model-summary", "Model summary", f"Model summary, {data.name}",
-                  f"From the summary.json of {len(summaries)} run(s).", cols, study=data.name)
+                  f"Model size and speed from the summary.json of {len(summaries)} run(s); wall times from "
+                  "table.csv and test.csv.", cols, study=data.name)
     for key, label in (("bodies", "Rigid bodies"), ("coordinates", "Coordinates")):
         values = sorted({str(s[key]) for s in summaries if key in s})
         if values:
@@ -210,14 +214,12 @@ def model_summary_table(data: StudyData) -> Table | None:
     if walls:
         table.add_row([cell("Total wall time of the runs", cols[0]), cell(f"{sum(walls):.0f} s", cols[1]),
                        cell(None, cols[2])])
-    return table
+    return table if table.rows else None
 
 
 def assumptions_table(studies: list[StudyData]) -> Table:
     """Every reconstructed formula and assumed value: the built-in ones, the relative-RMSE choice
     of each study, and each study's assumptions.json."""
-    from study.report.study_tables import rel_rmse_formula
-
     cols = [text_column("name", "Name"), text_column("value", "Value"), text_column("source", "Source"),
             text_column("note", "Note"), text_column("from", "Listed by")]
     table = Table("assumptions", "Assumptions", "Assumptions and reconstructed formulas",

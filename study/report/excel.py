@@ -39,7 +39,8 @@ def _notes_sheet(ws, report) -> None:
              ("", False), ("Studies", True)]
     lines += [(f"{d.name} ({d.study_type}): {d.directory}", False) for d in report.studies]
     lines += [("", False), ("Sheet layout", True),
-              ("Row 1: title; row 2: caption; row 3: header with units; data from row 4; footnotes below the data.", False),
+              ("Row 1: title; row 2: caption; row 3: header with units; data from row 4; "
+               "footnotes below the data.", False),
               ("Runs that did not complete: red fill = failed, amber fill = did not pass the obstacle; the footnote "
                "mark and a cell comment give the recorded reason. Empty cell: no value.", False),
               ("", False), ("Sheets", True)]
@@ -105,7 +106,8 @@ def _widths(ws, table: Table) -> None:
     from openpyxl.utils import get_column_letter
 
     for j, col in enumerate(table.columns, start=1):
-        texts = [col.header if not table.group_header or j == 1 else col.label] + [row[j - 1].text for row in table.rows]
+        header = col.header if not table.group_header or j == 1 else col.label
+        texts = [header] + [row[j - 1].text for row in table.rows]
         ws.column_dimensions[get_column_letter(j)].width = min(60, max(8, max(len(t) for t in texts) + 2))
 
 

@@ -3,8 +3,8 @@ speed per obstacle size, threshold speeds, and PSDs of the verification records.
 
 Matplotlib is imported inside the functions and used through :class:`matplotlib.figure.Figure`
 (no pyplot, no global state, no GUI backend). The SVG is reproducible: ``svg.hashsalt`` is the
-figure's id (stable, and unique within a report, so the ids inside the inline SVGs never clash),
-text stays text (``svg.fonttype: none``) and the date is left out of the metadata.
+figure's id, text stays text (``svg.fonttype: none``) and the date is left out of the metadata.
+Every id inside a figure's SVG is prefixed with the figure's id, so that inline SVGs never clash.
 """
 from __future__ import annotations
 
@@ -14,14 +14,22 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from study.report.annex_tables import CHANNEL_LABELS
 from study.report.inputs import StudyData, surfaces_of
+from study.report.study_tables import SHOCK, SPEED
 from study.report.tables import MODEL_LABELS, label_of, short_of, unit_of
 
 #: Paper figure number of each response surface: road by surrogate (24-26), trench 27, wall 28.
 ROAD_FIGURES = {"prsm": "24", "kriging": "25", "rbfnn": "26"}
 OBSTACLE_FIGURES = {"trench": "27", "wall": "28"}
+#: The three surrogates of one obstacle figure are its panels a, b, c.
+PANEL_LETTERS = {"prsm": "a", "kriging": "b", "rbfnn": "c"}
 FIGSIZE_IN = (6.4, 4.2)
-RC = {"svg.fonttype": "none", "font.size": 9, "axes.grid": True, "grid.alpha": 0.3}
+#: An id, or a reference to one, inside matplotlib's SVG: ``id="x"``, ``url(#x)``, ``href="#x"``.
+SVG_REFERENCE = re.compile(r'(\bid="|url\(#|href="#)([^")]+)')
+MARGINS = {"left": 0.13, "right": 0.98, "bottom": 0.12, "top": 0.92, "hspace": 0.25}
+RC = {"svg.fonttype": "none", "font.size": 9, "axes.grid": True, "grid.alpha": 0.3,
+      "axes.formatter.limits": (-3, 4)}
 
 
 @dataclass
@@ -54,25 +62,26 @@ def surface_figures(data: StudyData) -> list[Figure]:
             number = (ROAD_FIGURES.get(model) if data.study_type == "road"
                       else OBSTACLE_FIGURES.get(data.study_type))
             key = f"figure-{number or 'surface'}-{resp}-{slug(model)}"
+            if number and data.study_type != "road":
+                number += PANEL_LETTERS.get(model, "")
             figures.append(_surface_figure(data, key, number, resp, model, inputs, surface))
     return figures
 
 
 def _surface_figure(data: StudyData, key: str, number: str | None, resp: str, model: str,
                     inputs: list[str], surface: dict) -> Figure:
-    from matplotlib.figure import Figure as MplFigure
     from matplotlib.lines import Line2D
 
     x1, x2 = np.asarray(surface["x1"], float), np.asarray(surface["x2"], float)
     z = np.asarray(surface["z"], float)
     limit = (data.meta.get("thresholds") or {}).get(resp)
     with _rc(key):
-        fig = MplFigure(figsize=FIGSIZE_IN, layout="constrained")
-        ax = fig.add_subplot()
+        fig, ax = _new_figure(right=0.95, bottom=0.21)
         filled = ax.contourf(x1, x2, z, levels=14, cmap="viridis")
         fig.colorbar(filled, ax=ax, label=_axis_label(resp, short=True))
         handles = []
-        if limit is not None and np.nanmin(z) < limit < np.nanmax(z):
+        drawn = limit is not None and bool(np.nanmin(z) < limit < np.nanmax(z))
+        if drawn:
             ax.contour(x1, x2, z, levels=[limit], colors="red", linestyles="--", linewidths=1.5)
             handles.append(Line2D([], [], color="red", ls="--", label=f"limit {limit:g} {unit_of(resp)}"))
         handles += _scatter_points(ax, data, inputs)
@@ -80,13 +89,15 @@ def _surface_figure(data: StudyData, key: str, number: str | None, resp: str, mo
         ax.set_ylabel(_axis_label(inputs[1]))
         ax.set_title(f"{MODEL_LABELS.get(model, model)}: {short_of(resp)}")
         if handles:
-            ax.legend(handles=handles, loc="upper left", fontsize=7, framealpha=0.85)
+            fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=7, frameon=False)
         svg = _svg(fig, key, f"response surface of {short_of(resp)}, {model}")
     title = (f"{'Figure ' + number + '. ' if number else ''}Response surface of {label_of(resp)} "
-             f"({MODEL_LABELS.get(model, model)}), {data.name}")
+             f"by {MODEL_LABELS.get(model, model)}, {data.name}")
     caption = ("Contours of the surrogate's prediction over the design space; dots: training points "
                "(red crosses: runs that did not complete), white triangles: test points"
-               + (f"; dashed red: the limit {limit:g} {unit_of(resp)}" if limit is not None else "") + ".")
+               + (f"; dashed red: the limit {limit:g} {unit_of(resp)}" if drawn else
+                  f"; the limit {limit:g} {unit_of(resp)} lies outside the plotted range" if limit is not None
+                  else "") + ".")
     return Figure(key, title, caption, svg, data.name)
 
 
@@ -103,16 +114,12 @@ def _scatter_points(ax, data: StudyData, inputs: list[str]) -> list:
             (data.test, dict(c="white", s=28, marker="^", edgecolors="black", linewidths=0.7), "test")):
         pts = xy(runs)
         if len(pts):
-            handles.append(ax.scatter(pts[:, 0], pts[:, 1], label=label, zorder=3, **style))
+            handles.append(ax.scatter(pts[:, 0], pts[:, 1], label=label, zorder=3, clip_on=False, **style))
     return handles
 
 
 def grid_figure(data: StudyData) -> Figure | None:
     """y5 against speed, one line per trench width or wall height (the data of Table 9 or 10)."""
-    from matplotlib.figure import Figure as MplFigure
-
-    from study.report.study_tables import SHOCK, SPEED
-
     sizes = [v for v in data.variables if v != SPEED]
     if data.study_type not in OBSTACLE_FIGURES or len(sizes) != 1 or SHOCK not in data.columns:
         return None
@@ -124,8 +131,7 @@ def grid_figure(data: StudyData) -> Figure | None:
     key = f"figure-y5-speed-{slug(data.name)}"
     limit = (data.meta.get("thresholds") or {}).get(SHOCK)
     with _rc(key):
-        fig = MplFigure(figsize=FIGSIZE_IN, layout="constrained")
-        ax = fig.add_subplot()
+        fig, ax = _new_figure()
         colours = _colours(len(by_size))
         for colour, (s, runs) in zip(colours, sorted(by_size.items())):
             runs = sorted(runs, key=lambda r: r.values[SPEED])
@@ -151,8 +157,6 @@ def grid_figure(data: StudyData) -> Figure | None:
 def threshold_figure(data: StudyData) -> Figure | None:
     """Threshold speed against roughness per ride index with the ride-limited speed, or rated speed
     against obstacle size; None without thresholds.json."""
-    from matplotlib.figure import Figure as MplFigure
-
     t = data.thresholds
     if not t:
         return None
@@ -160,8 +164,7 @@ def threshold_figure(data: StudyData) -> Figure | None:
     rows = [r for r in t.get("rows", []) if isinstance(r, dict)]
     limits = data.meta.get("thresholds") or {}
     with _rc(key):
-        fig = MplFigure(figsize=FIGSIZE_IN, layout="constrained")
-        ax = fig.add_subplot()
+        fig, ax = _new_figure()
         if t.get("kind") == "ride":
             xname = t.get("roughness_name") or "gd_n0_m3"
             indices = list(dict.fromkeys(k for r in rows for k in (r.get("limits") or {})))
@@ -174,7 +177,7 @@ def threshold_figure(data: StudyData) -> Figure | None:
                                     "status": "within_range" if r.get("limiting_index") else "above_studied_range"})
                     for r in rows if r.get("ride_limited_speed_kmh") is not None]
             _speed_curve(ax, ride, dict(color="black", lw=2.6), "ride-limited speed")
-            if all(r.get(xname, 0) and r.get(xname) > 0 for r in rows):
+            if all(isinstance(r.get(xname), (int, float)) and r[xname] > 0 for r in rows):
                 ax.set_xscale("log")
             title, what = "Threshold speeds vs road roughness", "Threshold speed of each ride index"
         else:
@@ -213,10 +216,6 @@ def _speed_curve(ax, points: list[tuple], style: dict, label: str) -> None:
 
 def psd_figures(data: StudyData) -> list[Figure]:
     """Per verification case with PSD data: simulated and measured PSD per channel (log scale)."""
-    from matplotlib.figure import Figure as MplFigure
-
-    from study.report.annex_tables import CHANNEL_LABELS
-
     figures = []
     for case in data.verification or []:
         psd = case.get("psd") if isinstance(case, dict) else None
@@ -224,8 +223,10 @@ def psd_figures(data: StudyData) -> list[Figure]:
             continue
         key = f"figure-psd-{slug(data.name)}-{slug(case.get('case', 'case'))}"
         with _rc(key):
-            fig = MplFigure(figsize=(6.4, 1.9 * len(psd) + 0.6), layout="constrained")
-            axes = fig.subplots(len(psd), 1, sharex=True, squeeze=False)[:, 0]
+            height = 1.9 * len(psd) + 0.7
+            fig, _ = _new_figure((FIGSIZE_IN[0], height), rows=len(psd), left=0.16,
+                                 bottom=0.45 / height, top=1 - 0.35 / height)
+            axes = fig.axes
             for ax, (channel, d) in zip(axes, psd.items()):
                 f = np.asarray(d.get("f_hz") or [], float)
                 for series, colour, label in (("sim", "tab:blue", "simulated"), ("meas", "tab:orange", "measured")):
@@ -256,6 +257,17 @@ def _colours(n: int) -> list:
     return [cmap(i if n <= 10 else i / max(n - 1, 1)) for i in range(n)]
 
 
+def _new_figure(size: tuple[float, float] = FIGSIZE_IN, rows: int = 1, **margins):
+    """A figure with fixed margins (a layout engine would cost more than the drawing) and its
+    axes: one, or ``rows`` stacked sharing x."""
+    from matplotlib.figure import Figure as MplFigure
+
+    fig = MplFigure(figsize=size)
+    fig.subplots_adjust(**{**MARGINS, **margins})
+    axes = fig.subplots(rows, 1, sharex=True) if rows > 1 else fig.add_subplot()
+    return fig, axes
+
+
 def _rc(salt: str):
     import matplotlib
 
@@ -263,10 +275,13 @@ def _rc(salt: str):
 
 
 def _svg(fig, key: str, label: str) -> str:
-    """The figure as SVG markup for inlining: no XML prolog, an id and an accessible name."""
+    """The figure as SVG markup for inlining: no XML prolog, an id and an accessible name, and
+    every id inside (and every reference to one) prefixed with ``key``, since matplotlib numbers
+    its groups the same way in every figure (``figure_1``, ``axes_1``) and one HTML page may hold
+    only one element of each id."""
     buf = io.StringIO()
     fig.savefig(buf, format="svg", metadata={"Date": None})
     text = buf.getvalue()
-    text = text[text.index("<svg"):]
+    text = SVG_REFERENCE.sub(lambda m: f"{m.group(1)}{key}-{m.group(2)}", text[text.index("<svg"):])
     label = label.replace("&", "&amp;").replace('"', "&quot;").replace("<", "&lt;")
     return text.replace("<svg ", f'<svg id="{key}-svg" role="img" aria-label="{label}" ', 1)

@@ -130,7 +130,8 @@ def _read_meta(path: Path, problems: list[Problem]) -> dict | None:
         problems.append(_at(path, text, "study_type", f"{meta['study_type']!r} is not one of {', '.join(STUDY_TYPES)}"))
     for i, var in enumerate(meta.get("variables") or []):
         if not isinstance(var, dict) or not isinstance(var.get("name"), str):
-            problems.append(_at(path, text, "variables", f"variables[{i}] needs a 'name' string", f"variables.{i}.name"))
+            problems.append(_at(path, text, "variables", f"variables[{i}] needs a 'name' string",
+                                f"variables.{i}.name"))
     for i, resp in enumerate(meta.get("responses") or []):
         if not isinstance(resp, str):
             problems.append(_at(path, text, "responses", f"responses[{i}] must be a string", f"responses.{i}"))
@@ -140,7 +141,8 @@ def _read_meta(path: Path, problems: list[Problem]) -> dict | None:
 def _read_table(path: Path, meta: dict, problems: list[Problem], required: bool) -> tuple[list[str], list[Run]]:
     if not path.is_file():
         if required:
-            problems.append(Problem(str(path), 0, 0, "", f"{path.name} not found (the study table of the training points)"))
+            problems.append(Problem(str(path), 0, 0, "",
+                                    f"{path.name} not found (the study table of the training points)"))
         return [], []
     with open(path, newline="", encoding="utf-8") as f:
         rows = list(csv.reader(f))
@@ -228,7 +230,8 @@ def _check_optional(d: Path, optional: dict, problems: list[Problem]) -> None:
             problems.append(Problem(str(d / "thresholds.json"), 0, 0, "rows", "must be a list"))
     for i, case in enumerate(optional["verification"] or []):
         if not isinstance(case, dict) or not isinstance(case.get("channels"), dict):
-            problems.append(Problem(str(d / "verification.json"), 0, 0, f"[{i}].channels", "each case needs a 'channels' object"))
+            problems.append(Problem(str(d / "verification.json"), 0, 0, f"[{i}].channels",
+                                    "each case needs a 'channels' object"))
     for i, item in enumerate(optional["assumptions"] or []):
         if not isinstance(item, dict) or "name" not in item:
             problems.append(Problem(str(d / "assumptions.json"), 0, 0, f"[{i}].name", "each assumption needs a 'name'"))

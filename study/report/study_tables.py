@@ -15,6 +15,7 @@ SHOCK = "y5_shock_peak_mps2"
 #: Table numbers of the grid and accuracy tables by study type (the paper's numbering).
 GRID_TABLE = {"trench": "9", "wall": "10"}
 ACCURACY_TABLES = {"trench": "16", "wall": "17"}
+METRICS = ("r2", "rmse", "rel_rmse", "q2_loo", "q2_kfold")
 STUDY_LABELS = {"road": "uneven-road", "trench": "trench", "wall": "vertical-wall", "other": ""}
 
 #: ISO 2631-1 Annex C comfort reactions as the standard states them (overlapping ranges), m/s^2.
@@ -129,7 +130,7 @@ def grid_table(data: StudyData) -> tuple[Table | None, str]:
             if run is None:
                 row.append(Cell(None, "—", css="no-run", comment="no run at this point"))
                 continue
-            mark, css = marks.of(run, f" ({label_of(size).lower()} {s:g} {cols[0].unit}, speed {v:g} km/h)")
+            mark, css = marks.of(run, f" ({label_of(size).lower()} {s:.3g} {cols[0].unit}, speed {v:.1f} km/h)")
             row.append(cell(run.values.get(SHOCK), value_col, mark=mark, css=css, comment=run.reason))
         table.add_row(row)
     return table, ""
@@ -219,7 +220,7 @@ def cross_validation_table(data: StudyData, responses: list[str], formula: str) 
             flags = [w for w, k in (("cross-validation", "best"), ("test", "best_by_test")) if entry.get(k) == model]
             css = "best" if entry.get("best") == model else ""
             table.add_row([cell(short_of(resp), cols[0]), cell(MODEL_LABELS.get(model, model), cols[1]),
-                           *(cell(m.get(k), c, css=css) for k, c in zip(("r2", "rmse", "rel_rmse", "q2_loo", "q2_kfold"), cols[2:7])),
+                           *(cell(m.get(k), c, css=css) for k, c in zip(METRICS, cols[2:7])),
                            cell(", ".join(flags), cols[7])])
     return table
 
@@ -228,7 +229,7 @@ def _models(data: StudyData) -> list[str]:
     """Surrogate names present in fit.json, in the study's order (prsm, kriging, rbfnn)."""
     order = list(data.meta.get("surrogates") or MODEL_LABELS)
     found = {m for entry in data.fit["responses"].values() if isinstance(entry, dict)
-             for m in entry if m in MODEL_LABELS or isinstance(entry.get(m), dict) and "r2" in entry[m]}
+             for m, metrics in entry.items() if m in MODEL_LABELS or (isinstance(metrics, dict) and "r2" in metrics)}
     return [m for m in order if m in found] + sorted(found - set(order))
 
 
@@ -311,7 +312,7 @@ def _obstacle_table(data: StudyData, t: dict) -> Table:
     cols = [quantity_column(size), quantity_column("speed_kmh", "Rated speed"),
             text_column("status", "Status", html=False)]
     limit = t.get("limit_mps2", (data.meta.get("thresholds") or {}).get(SHOCK))
-    obstacle = "trench width" if data.study_type == "trench" else ("wall height" if data.study_type == "wall" else "size")
+    obstacle = {"trench": "trench width", "wall": "wall height"}.get(data.study_type, "size")
     table = Table("threshold-speeds", "Threshold speeds", f"Obstacle-crossing rated speeds, {data.name}",
                   f"Per {obstacle}, the speed at which the driver-seat shock peak y5 reaches "
                   f"{'its limit' if limit is None else f'{limit:g} m/s²'}, from the fitted surrogate. "

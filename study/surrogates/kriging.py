@@ -42,7 +42,7 @@ class Kriging(RegressorMixin, BaseEstimator):
     gives bitwise-identical fits).
 
     Fitted attributes: ``gp_`` (the sklearn model), ``kernel_`` (fitted kernel, scaled inputs),
-    ``condition_number_`` (2-norm condition number of the training kernel matrix, noise and jitter
+    ``condition_number_`` (2-norm condition number of the training kernel matrix, nugget and jitter
     included: a diagnostic of ill-conditioning), ``convergence_warnings_`` (optimiser messages,
     e.g. a length scale at its bound, captured instead of printed once per CV fold).
     """
@@ -75,7 +75,7 @@ class Kriging(RegressorMixin, BaseEstimator):
 
     def predict(self, X, return_std: bool = False):
         """Predict at ``X (n, n_inputs)`` -> ``y (n,)``; with ``return_std`` also the GP standard
-        deviation ``(n,)`` in units of y (white noise included)."""
+        deviation ``(n,)`` in units of y (nugget included: the scatter of a new simulation result)."""
         check_is_fitted(self, "gp_")
         X = check_prediction_input(X, self.n_features_in_)
         return self.gp_.predict(self.scaler_.transform(X), return_std=return_std)

@@ -9,16 +9,13 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
-from study.surrogates.data import average_duplicates
+from study.config.study_file import SURROGATE_NAMES
+from study.surrogates.data import check_training_data
 from study.surrogates.kriging import Kriging
 from study.surrogates.prsm import ResponseSurface, n_polynomial_terms
 from study.surrogates.rbfnn import RBFNetwork
 from study.surrogates.validation import evaluate
 
-#: Surrogate names, in the order of preference when scores tie (simplest first).
-SURROGATE_NAMES = ("prsm", "kriging", "rbfnn")
 SELECTION_CRITERIA = ("q2_loo", "q2_kfold")
 
 
@@ -53,7 +50,7 @@ def fit_all(X, y, X_test=None, y_test=None, seed: int = 0, *, estimators: dict |
     if criterion not in SELECTION_CRITERIA:
         raise ValueError(f"criterion must be one of {SELECTION_CRITERIA}, not {criterion!r}")
     estimators = default_estimators(seed) if estimators is None else estimators
-    X, y = average_duplicates(np.asarray(X, dtype=float), np.asarray(y, dtype=float))
+    X, y = check_training_data(X, y, min_points=1)
     result: dict = {"models": {}}
     for name, estimator in estimators.items():
         metrics = evaluate(estimator, X, y, X_test, y_test, kfold=kfold,

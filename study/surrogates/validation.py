@@ -13,7 +13,7 @@ import numpy as np
 from sklearn.base import clone
 from sklearn.model_selection import KFold, LeaveOneOut, cross_val_predict
 
-from study.surrogates.data import average_duplicates
+from study.surrogates.data import check_training_data
 
 #: The relative-RMSE formulas on offer (the paper's own is lost), name -> formula as printed.
 REL_RMSE_FORMULAS = {
@@ -39,15 +39,14 @@ def rmse(y, yhat) -> float:
 
 def rel_rmse(y, yhat, formula: str = "rmse_over_mean") -> float:
     """Relative RMSE (dimensionless) by the named ``formula``, one of :data:`REL_RMSE_FORMULAS`."""
+    _require_formula(formula)
     y, yhat = _pair(y, yhat)
     if formula == "rmse_over_mean":
         mean = y.mean()
         return float(rmse(y, yhat) / mean) if mean != 0.0 else float("nan")
-    if formula == "mean_relative":
-        if np.any(y == 0.0):
-            return float("nan")
-        return float(np.sqrt(np.mean(((y - yhat) / y) ** 2)))
-    raise ValueError(f"unknown relative-RMSE formula {formula!r}; choose one of {sorted(REL_RMSE_FORMULAS)}")
+    if np.any(y == 0.0):
+        return float("nan")
+    return float(np.sqrt(np.mean(((y - yhat) / y) ** 2)))
 
 
 def loo_predict(model, X, y) -> np.ndarray:
@@ -80,11 +79,11 @@ def evaluate(model, X_train, y_train, X_test=None, y_test=None, kfold: int = 5,
 
     Returns ``r2``, ``rel_rmse``, ``rmse`` on the test points (None without a test set),
     ``q2_loo``, ``q2_kfold`` and ``rmse_loo`` on the training points, ``n_train``, ``n_test`` and
-    ``rel_rmse_formula`` (its name). Duplicate training points are averaged first (with a warning).
+    ``rel_rmse_formula`` (its name). The training data are checked first as every estimator checks
+    them (:func:`~study.surrogates.data.check_training_data`), so duplicates are averaged once.
     """
-    if rel_rmse_formula not in REL_RMSE_FORMULAS:
-        raise ValueError(f"unknown relative-RMSE formula {rel_rmse_formula!r}; choose one of {sorted(REL_RMSE_FORMULAS)}")
-    X_train, y_train = average_duplicates(np.asarray(X_train, dtype=float), np.asarray(y_train, dtype=float))
+    _require_formula(rel_rmse_formula)
+    X_train, y_train = check_training_data(X_train, y_train, min_points=1)
     model.fit(X_train, y_train)
     loo_prediction = loo_predict(model, X_train, y_train)
     result = {
@@ -95,11 +94,19 @@ def evaluate(model, X_train, y_train, X_test=None, y_test=None, kfold: int = 5,
         "n_train": len(y_train), "n_test": 0, "rel_rmse_formula": rel_rmse_formula,
     }
     if X_test is not None and y_test is not None:
-        y_test = np.asarray(y_test, dtype=float)
+        y_test = np.asarray(y_test, dtype=float).reshape(-1)
+        bad = np.flatnonzero(~np.isfinite(y_test))
+        if bad.size:
+            raise ValueError(f"y_test has a non-finite value ({y_test[bad[0]]!r}) at row {int(bad[0])}")
         prediction = model.predict(X_test)
         result.update(r2=r2(y_test, prediction), rmse=rmse(y_test, prediction),
                       rel_rmse=rel_rmse(y_test, prediction, rel_rmse_formula), n_test=len(y_test))
     return result
+
+
+def _require_formula(name: str) -> None:
+    if name not in REL_RMSE_FORMULAS:
+        raise ValueError(f"unknown relative-RMSE formula {name!r}; choose one of {sorted(REL_RMSE_FORMULAS)}")
 
 
 def _pair(y, yhat) -> tuple[np.ndarray, np.ndarray]:

@@ -29,8 +29,9 @@ class Terrain:
     ``x_m`` (K,) uniform profile grid; ``z_left_m``, ``z_right_m`` (K,) the track profiles on it (on a
     vertical face, its top); ``surface`` the exact ground the mesh triangulates; ``mesh`` the pavement
     mesh; ``faces`` the vertical faces; ``obstacle`` the obstacle (None on flat and random roads);
-    ``track_gauge_m`` the left/right track distance the profiles were made for (None when the road is
-    the same across its width).
+    ``outline_xz_m`` (P, 2) the exact longitudinal section of a road that is the same across its
+    width (two vertices at one x: a vertical face), None on a random road; ``track_gauge_m`` the
+    left/right track distance the profiles were made for (None when the road is the same across).
     """
 
     x_m: np.ndarray
@@ -43,6 +44,7 @@ class Terrain:
     mesh: PavementMesh
     faces: tuple[VerticalFace, ...]
     obstacle: ObstacleInfo | None
+    outline_xz_m: np.ndarray | None
 
     def height(self, x_m, y_m) -> np.ndarray:
         """Ground height z [m] at (x_m, y_m), vectorised and broadcast; the surface of ``mesh``."""
@@ -106,7 +108,7 @@ def _random_road(spec: Iso8608Terrain, x_m: np.ndarray, road_width_m: float, max
     z_grid = np.vstack([np.repeat(z_grid[:1], len(apron), axis=0), z_grid])
     surface = SurfaceGrid(stations, y, z_grid, np.full(len(stations) - 1, spec.friction_static))
     return Terrain(x_m, z_left, z_right, spec.length_m, road_width_m, spec.track_gauge_m, surface,
-                   surface.mesh(), (), None)
+                   surface.mesh(), (), None, None)
 
 
 def _obstacle_road(section: Section, x_m: np.ndarray, max_dx_m: float, road_width_m: float, max_dy_m: float,
@@ -120,7 +122,7 @@ def _obstacle_road(section: Section, x_m: np.ndarray, max_dx_m: float, road_widt
     surface = SurfaceGrid(stations, y, np.repeat(station_z[:, None], len(y), axis=1), station_friction)
     z = section.height(x_m)
     return Terrain(x_m, z, z.copy(), float(x_m[-1]), road_width_m, None, surface, surface.mesh(),
-                   section.vertical_faces(), section.obstacle)
+                   section.vertical_faces(), section.obstacle, section.vertices_xz_m)
 
 
 def _subdivide(vertices_xz_m: np.ndarray, segment_friction: np.ndarray, max_dx_m: float):

@@ -22,8 +22,9 @@ ARC_STEP_DEG = 5.0
 
 @dataclass(frozen=True)
 class ObstacleInfo:
-    """What the road holds: ``kind`` (the spec's ``type``), where it begins and ends along x [m], and
-    its named dimensions (``size``, units in the keys)."""
+    """What the road holds: ``kind`` (the spec's ``type``), its named dimensions (``size``, units in the
+    keys), ``position_m`` the spec's position (first face or foot) and ``end_m`` its last face or foot
+    along x [m] (edge roundings outside the faces not included; a wall's end is its face)."""
 
     kind: str
     position_m: float

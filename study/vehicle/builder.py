@@ -36,6 +36,9 @@ GRAVITY_MPS2 = 9.81
 BUMP_STOP_DAMPING_NSPM = 5000.0
 
 # friction materials of GeneralContact
+#: triangle segments of the rims: road wheel, idler, roller, sprocket hub
+RIM_SEGMENTS = {"wheel": 48, "idler": 48, "roller": 24, "hub": 36}
+
 PAD, RIM, HORN, PIN, TOOTH, HULL, STOP, GROUND0 = range(8)
 
 #: joint frame (columns in body/hull axes): x_J = vertical, y_J = longitudinal, z_J = axle (hull y);
@@ -239,7 +242,7 @@ class _Builder:
         rp = sp.sprocket_pitch_radius_m
         sprocket = self.body(sp.sprocket.mass_kg, _disc_inertia(sp.sprocket.mass_kg, rp), world(*geo.sprocket))
         self.bearing(hull, sprocket, sprocket.position, damp)
-        self.rim(sprocket, _Hub(geo.hub_radius, sp.idler.disc_width_m, sp.idler.gap_m), 36)
+        self.rim(sprocket, _Hub(geo.hub_radius, sp.idler.disc_width_m, sp.idler.gap_m), RIM_SEGMENTS["hub"])
         self._teeth(sprocket)
 
         idl = sp.idler
@@ -251,7 +254,7 @@ class _Builder:
         self.joint(hull, idler, idler.position, [kt, idl.tensioner_stiffness_npm, kt, kr, kr, 0.0],
                    [dt, idl.tensioner_damping_nspm, dt, dr, dr, damp],
                    [0.0, idl.tensioner_preload_n / idl.tensioner_stiffness_npm, 0.0, 0.0, 0.0, 0.0])
-        self.rim(idler, idl, 48)
+        self.rim(idler, idl, RIM_SEGMENTS["idler"])
 
         su, rw = sp.suspension, sp.road_wheels
         k_bar = su.torsion_stiffness_nmprad
@@ -264,13 +267,13 @@ class _Builder:
         beta = math.asin(math.sin(a0) - su.design_travel_m / su.arm_length_m)  # arm angle below horizontal at the stop
         for i, ((xw, zw), (xp, zp)) in enumerate(zip(geo.wheels, geo.pivots)):
             wheel = self.body(rw.mass_kg, _disc_inertia(rw.mass_kg, rw.radius_m), world(xw, zw))
-            arm_pos = world(0.5 * (xw + xp), 0.5 * (zw + zp), y_arm)
-            arm = self.body(su.arm_mass_kg, _rod_inertia(su.arm_mass_kg, su.arm_length_m), arm_pos)
+            arm_pos = world(0.5 * (xw + xp), 0.5 * (zw + zp), 0.5 * y_arm)
+            arm = self.body(su.arm_mass_kg, _crank_inertia(su.arm_mass_kg, su.arm_length_m, abs(y_arm)), arm_pos)
             self.bearing(arm, wheel, wheel.position, damp)
             pivot = world(xp, zp, y_arm)
             self.joint(hull, arm, pivot, [kt, kt, kt, kr, kr, k_bar], [dt, dt, dt, dr, dr, su.damper_at(i)],
                        [0.0, 0.0, 0.0, 0.0, 0.0, -preload])
-            self.rim(wheel, rw, 48)
+            self.rim(wheel, rw, RIM_SEGMENTS["wheel"])
             # bump stop: arm sphere at ``lever`` along the arm, hull sphere where it arrives at the stop
             u0 = np.array([-math.cos(a0), 0.0, -math.sin(a0)])
             p_arm = pivot + lever * u0
@@ -287,7 +290,7 @@ class _Builder:
         for xr, zr in geo.rollers:
             roller = self.body(ro.mass_kg, _disc_inertia(ro.mass_kg, ro.radius_m), world(xr, zr))
             self.bearing(hull, roller, roller.position, damp)
-            self.rim(roller, ro, 24)
+            self.rim(roller, ro, RIM_SEGMENTS["roller"])
             rollers.append(roller)
 
         shoes = self._track(yc)
@@ -346,9 +349,10 @@ def _disc_inertia(m: float, r: float) -> tuple[float, float, float]:
     return (0.25 * m * r * r, 0.5 * m * r * r, 0.25 * m * r * r)
 
 
-def _rod_inertia(m: float, length: float) -> tuple[float, float, float]:
+def _crank_inertia(m: float, length: float, offset: float) -> tuple[float, float, float]:
+    """Swing arm as a block: ``length`` along x, ``offset`` (pivot to wheel plane) along y, 0.12 m high."""
     a = 0.12
-    return (m * 2 * a * a / 12.0, m * (length ** 2 + a * a) / 12.0, m * (length ** 2 + a * a) / 12.0)
+    return (m * (offset ** 2 + a * a) / 12.0, m * (length ** 2 + a * a) / 12.0, m * (length ** 2 + offset ** 2) / 12.0)
 
 
 def build_vehicle(spec: VehicleSpec, ground_points: np.ndarray, ground_triangles: np.ndarray,

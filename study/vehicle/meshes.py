@@ -9,15 +9,17 @@ import numpy as np
 
 
 def dual_wheel_mesh(radius: float, disc_width: float, gap: float, segments: int,
-                    face_depth: float) -> tuple[np.ndarray, np.ndarray]:
+                    face_depth: float, face_segments: int = 12) -> tuple[np.ndarray, np.ndarray]:
     """Two coaxial discs about the local y axis, centred at y = +-(gap + disc_width) / 2.
 
     Each disc contributes its rim (cylinder of ``radius``) and its inner face (annulus from
-    ``radius - face_depth`` to ``radius`` at y = +-gap/2, facing the gap): the rim carries the shoe
-    pads, the faces guide the horns. Returns points (N, 3) and triangles (M, 3) [m].
+    ``radius - face_depth`` to ``radius`` at y = +-gap/2, facing the gap): the rim (``segments``
+    facets) carries the shoe pads, the planar faces (``face_segments`` facets, coarse: only their
+    plane matters) guide the horns. Returns points (N, 3) and triangles (M, 3) [m].
     """
     phi = np.linspace(0.0, 2.0 * np.pi, segments, endpoint=False)
     c, s = np.cos(phi), np.sin(phi)
+    phi_f = np.linspace(0.0, 2.0 * np.pi, face_segments, endpoint=False)
     r_in = radius - face_depth
     points, tris = [], []
 
@@ -35,10 +37,14 @@ def dual_wheel_mesh(radius: float, disc_width: float, gap: float, segments: int,
                               np.column_stack([radius * c, np.full(segments, y_out), radius * s])])
         f = np.concatenate([np.column_stack([j, k, segments + j]), np.column_stack([k, segments + k, segments + j])])
         add(rim, _orient(rim, f, lambda p: np.array([p[0], 0.0, p[2]])))
-        # inner face at y_in: outer ring (0..n-1) and inner ring (n..2n-1); normal = -side * y
-        face = np.concatenate([np.column_stack([radius * c, np.full(segments, y_in), radius * s]),
-                               np.column_stack([r_in * c, np.full(segments, y_in), r_in * s])])
-        add(face, _orient(face, f, lambda p, sd=side: np.array([0.0, -sd, 0.0])))
+        # inner face at y_in: outer ring (0..m-1) and inner ring (m..2m-1); normal = -side * y
+        m = face_segments
+        cf, sf = np.cos(phi_f), np.sin(phi_f)
+        face = np.concatenate([np.column_stack([radius * cf, np.full(m, y_in), radius * sf]),
+                               np.column_stack([r_in * cf, np.full(m, y_in), r_in * sf])])
+        jf, kf = np.arange(m), (np.arange(m) + 1) % m
+        ff = np.concatenate([np.column_stack([jf, kf, m + jf]), np.column_stack([kf, m + kf, m + jf])])
+        add(face, _orient(face, ff, lambda p, sd=side: np.array([0.0, -sd, 0.0])))
     return np.concatenate(points), np.concatenate(tris)
 
 

@@ -45,7 +45,7 @@ def road_value(resp: str, speed: float, gd: float) -> float:
 def trench_value(width: float, speed: float) -> float:
     """Analytic trench y5: rises with speed, and falls again at high speed for widths above 2.3 m."""
     u = speed / 57.6
-    return 8.0 + 22.0 * u * (width - 1.6) - (12.0 * u * u if width > 2.3 else 0.0)
+    return 8.0 + 30.0 * u * (width - 1.6) - (14.0 * u * u if width > 2.3 else 0.0)
 
 
 def wall_value(height: float, speed: float) -> float:
@@ -118,9 +118,10 @@ def write_road_study(root: Path, name: str = "uneven_road") -> Path:
     (d / "study.json").write_text(json.dumps(_meta(name, "road", variables, ROAD_RESPONSES,
                                                    report={"title": "Uneven road", "rel_rmse": "rmse_over_mean"})))
     rows = []
+    strata = np.random.default_rng(1).permutation(40)
     for i in range(40):
-        speed = round(10.0 + 50.0 * (((i * 17) % 40) + 0.5) / 40, 9)
-        gd = round(6.4e-5 + (1.024e-3 - 6.4e-5) * (((i * 23) % 40) + 0.5) / 40, 12)
+        speed = round(10.0 + 50.0 * (i + 0.5) / 40, 9)
+        gd = round(6.4e-5 + (1.024e-3 - 6.4e-5) * (strata[i] + 0.5) / 40, 12)
         point = str(i + 1)
         values = {"speed_kmh": speed, "gd_n0_m3": gd}
         if point in ROAD_FAILED:
@@ -298,3 +299,21 @@ def test_surface_of_wrong_shape_is_bad_input(tmp_path):
     with pytest.raises(InputError) as exc:
         load_study_dir(d)
     assert "responses.y5_shock_peak_mps2.surface[0]" == exc.value.problems[0].field
+
+
+_BUILT: dict[str, dict] = {}
+
+
+def built_reports(tmp_path_factory) -> dict[str, dict]:
+    """The road, trench, wall and combined reports, built once per test session (the figures
+    take a few seconds). Each entry: the study folder ``dir`` (None for combined) and the paths
+    of ``html``, ``excel`` and ``tables``."""
+    from study.report.build import build_report
+
+    if not _BUILT:
+        root = tmp_path_factory.mktemp("report-studies")
+        dirs = {"road": write_road_study(root), "trench": write_trench_study(root), "wall": write_wall_study(root)}
+        for name, d in dirs.items():
+            _BUILT[name] = {"dir": d, **build_report([d], d)}
+        _BUILT["combined"] = {"dir": None, **build_report(list(dirs.values()), root / "combined")}
+    return _BUILT

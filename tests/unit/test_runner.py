@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import csv
+import hashlib
 import json
 import sys
 import types
@@ -131,7 +132,8 @@ def test_table_layout_design_order_and_study_json(tmp_path, counter):
     assert info["status"] == "finished" and info["model_version"] == MODEL_VERSION
     assert info["runs"]["training"]["completed"] == 9 and info["runs"]["test"]["completed"] == 3
     assert info["seeds"] == {"design": 0, "test_points": 7} and info["evaluation"] == {"start_s": 0.2}
-    assert {"numpy", "scipy", "pydantic", "python", "exudyn", "scikit-learn"} <= set(info["versions"])
+    assert {"numpy", "scipy", "pydantic", "python", "exudyn", "scikit-learn"} <= set(info["package_versions"])
+    assert info["study_file"] is None and "created" in info and "finished" in info
     assert info["study_type"] == "trench" and info["variables"][0]["name"] == "width_m"
     assert (summary.training, summary.test, summary.computed, summary.cached) == (9, 3, 12, 0)
     assert "12 completed" in summary.text()
@@ -180,6 +182,18 @@ def test_failing_runs_are_recorded_and_the_study_finishes(tmp_path, counter):
     assert _run(fake.fake_study(), tmp_path, simulate_fn=fake.mixed_simulate, retry_failed=True).computed == 2
     assert _run(fake.fake_study(), tmp_path, force=True).computed == 12
     assert {r["outcome"] for r in _rows(tmp_path / "table.csv")} == {"completed"}
+
+
+def test_the_default_responses_are_the_metrics_indices(tmp_path, counter):
+    pytest.importorskip("study.metrics.indices")
+    run_study(fake.fake_study(test_count=0), tmp_path, executor="serial", simulate_fn=fake.fake_simulate,
+              progress=False)
+    rows = _rows(tmp_path / "table.csv")
+    for row in rows:
+        assert all(float(row[name]) > 0 for name in ("y1_driver_av_mps2", "y2_driver_awz_mps2", "y3_travel_rms_m",
+                                                     "y4_gunner_av_mps2", "y5_shock_peak_mps2"))
+    y1 = [float(r["y1_driver_av_mps2"]) for r in rows[:3]]  # narrowest trench, 10 -> 30 km/h
+    assert y1 == sorted(y1) and y1[0] < y1[-1]
 
 
 def test_an_unfinished_run_folder_is_rerun(tmp_path, counter):
@@ -262,3 +276,40 @@ def test_cli_without_the_simulation_exits_1(tmp_path, monkeypatch, capsys):
     monkeypatch.setitem(sys.modules, "study.simulate", None)
     assert main(["run", "fake.yaml", "--out", str(tmp_path), "--quiet"]) == 1
     assert "simulation is not available" in capsys.readouterr().err
+
+
+def test_test_points_that_cannot_be_placed_are_bad_input(tmp_path):
+    from study.errors import InputError
+
+    study = fake.fake_study(test_count=0)
+    study.study.variables[0].levels = 100
+    study.study.variables[1].levels = 100
+    study.study.test_points.count = 1
+    with pytest.raises(InputError, match="test_points.count"):
+        _run(study, tmp_path)
+
+
+def test_a_study_file_through_the_loader_records_its_sources(tmp_path, counter):
+    from study.config.loader import load_study
+
+    if not Path(fake.REFERENCE_VEHICLE).is_file():
+        pytest.skip("scenarios/vehicles/reference.yaml does not exist yet")
+    (tmp_path / "base.yaml").write_text(
+        f"kind: run\nvehicle: {Path(fake.REFERENCE_VEHICLE).resolve()}\n"
+        "terrain: {type: wall, height_m: 0.4, position_m: 12.0, length_m: 40.0}\n"
+        "speed_kmh: 3.6\nduration_s: 1.0\nsettle_s: 0.2\n")
+    (tmp_path / "study.yaml").write_text(
+        "kind: study\nname: walls\nstudy_type: wall\nbase: base.yaml\nvariables:\n"
+        "  - {name: height_m, path: terrain.height_m, min: 0.4, max: 0.9, levels: 2}\n"
+        "  - {name: speed_kmh, path: speed_kmh, min: 3.6, max: 28.8, levels: 2}\n"
+        "design: {method: grid}\ntest_points: {count: 1, seed: 4}\n")
+    loaded = load_study(tmp_path / "study.yaml")
+    summary = _run(loaded, tmp_path / "out")
+    assert summary.outcomes["completed"] == 5
+    info = json.loads((tmp_path / "out" / "study.json").read_text())
+    assert info["study_file"] == str((tmp_path / "study.yaml").resolve())
+    assert info["study_sha256"] == hashlib.sha256((tmp_path / "study.yaml").read_bytes()).hexdigest()
+    assert info["base_file"] == str((tmp_path / "base.yaml").resolve()) and info["base_sha256"]
+    rows = _rows(tmp_path / "out" / "table.csv")
+    assert [(r["height_m"], r["speed_kmh"]) for r in rows] == [("0.4", "3.6"), ("0.4", "28.8"),
+                                                               ("0.9", "3.6"), ("0.9", "28.8")]

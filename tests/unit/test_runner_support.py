@@ -5,10 +5,11 @@ The fake study bypasses the YAML loader (``run_study`` takes any object with ``.
 The fake simulations are module-level functions, so worker processes import them by name.
 
 Environment: ``FAKE_SIM_SLEEP_S`` (seconds each fake run sleeps) and ``FAKE_SIM_COUNTER`` (a file
-each fake run appends ``[speed_kmh, width_m]`` to, one JSON line per computed run).
+each fake run appends ``[speed_kmh, width_m or height_m]`` to, one JSON line per computed run).
 """
 from __future__ import annotations
 
+import functools
 import json
 import os
 import sys
@@ -32,6 +33,7 @@ BASE = {"name": "fake", "terrain": {"type": "trench", "width_m": 2.0, "depth_m":
         "speed_kmh": 10.0, "duration_s": 1.0, "settle_s": 0.2, "sample_rate_hz": 250.0}
 
 
+@functools.cache
 def make_vehicle() -> VehicleSpec:
     """A vehicle for fake scenarios: a bare placeholder while the vehicle model allows it, else the
     shipped reference vehicle."""
@@ -71,7 +73,8 @@ def fake_study(speed_max: float = 30.0, test_count: int = 3, method: str = "grid
 
 
 def fake_simulate(scenario: RunScenario, progress: bool = False, log=None) -> RunResult:
-    """A completed run: sine seat accelerations whose amplitude grows with speed and width."""
+    """A completed run: sine seat accelerations whose amplitude grows with speed and obstacle size
+    (trench width or wall height)."""
     time.sleep(float(os.environ.get("FAKE_SIM_SLEEP_S", "0")))
     counter = os.environ.get("FAKE_SIM_COUNTER")
     if counter:
@@ -120,16 +123,21 @@ def fake_responses(timeseries: dict, evaluation: dict) -> dict[str, float]:
 
 
 def run_id(scenario: dict) -> list[float]:
-    """``[speed_kmh, width_m]`` of a scenario dict (as in scenario.json)."""
-    return [scenario["speed_kmh"], scenario["terrain"]["width_m"]]
+    """``[speed_kmh, obstacle size]`` of a scenario dict (as in scenario.json)."""
+    terrain = scenario["terrain"]
+    return [scenario["speed_kmh"], terrain.get("width_m", terrain.get("height_m"))]
 
 
 def _signals(scenario: RunScenario, drive_s: float) -> dict[str, np.ndarray]:
     t = np.arange(int(drive_s * scenario.sample_rate_hz)) / scenario.sample_rate_hz
-    amplitude = 0.05 * scenario.speed_kmh * scenario.terrain.width_m
+    size_m = getattr(scenario.terrain, "width_m", None) or scenario.terrain.height_m  # trench or wall
+    amplitude = 0.05 * scenario.speed_kmh * size_m
     wave = np.sin(2 * np.pi * 2.0 * t)
-    return {"time_s": t, "speed_mps": np.full_like(t, scenario.speed_mps), "driver_az_mps2": amplitude * wave,
-            "gunner_az_mps2": 0.8 * amplitude * wave, "travel_wheel1_m": 0.002 * amplitude * wave}
+    side = 0.1 * amplitude * np.cos(2 * np.pi * 1.5 * t)
+    return {"time_s": t, "speed_mps": np.full_like(t, scenario.speed_mps),
+            "driver_ax_mps2": side, "driver_ay_mps2": 0.5 * side, "driver_az_mps2": amplitude * wave,
+            "gunner_ax_mps2": side, "gunner_ay_mps2": 0.5 * side, "gunner_az_mps2": 0.8 * amplitude * wave,
+            "travel_wheel1_m": 0.002 * amplitude * wave}
 
 
 def interrupted_main(out_dir: str) -> None:
@@ -141,3 +149,4 @@ def interrupted_main(out_dir: str) -> None:
                   responses_fn=fake_responses, progress=False)
     except KeyboardInterrupt:
         sys.exit(130)
+

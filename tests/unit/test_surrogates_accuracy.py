@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from scipy.stats import qmc
 
+from study.surrogates.data import DuplicatePointsWarning
 from study.surrogates.kriging import Kriging
 from study.surrogates.prsm import ResponseSurface
 from study.surrogates.rbfnn import RBFNetwork
@@ -131,3 +132,16 @@ def test_same_seed_gives_bitwise_identical_predictions(design, model_name):
     first = MODELS[model_name]().fit(X_train, branin(X_train)).predict(X_test)
     second = MODELS[model_name]().fit(X_train, branin(X_train)).predict(X_test)
     assert np.array_equal(first, second)
+
+
+def test_fit_all_checks_its_data_once(design):
+    X_train, _ = design
+    y = quadratic(X_train)
+    X_nan = X_train.copy()
+    X_nan[7, 0] = np.nan
+    with pytest.raises(ValueError, match="row 7, column 0"):
+        fit_all(X_nan, y, estimators={"prsm": ResponseSurface()})
+    with pytest.warns(DuplicatePointsWarning) as caught:
+        result = fit_all(np.vstack([X_train, X_train[:2]]), np.concatenate([y, y[:2]]),
+                         estimators={"prsm": ResponseSurface()})
+    assert len(caught) == 1 and result["prsm"]["n_train"] == 40  # one warning, not one per CV fold

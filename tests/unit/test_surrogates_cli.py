@@ -74,6 +74,21 @@ def test_text_table_names_the_formula_and_writes_predictions(tables, tmp_path, c
     np.testing.assert_allclose([float(r["y1_driver_av_mps2"]) for r in rows], response(X)[0], rtol=1e-6)
 
 
+def test_fit_json_holds_metrics_and_a_surface_per_model(tables, tmp_path):
+    train, test = tables
+    path = tmp_path / "fit.json"
+    assert fit.run(parse(train, "--inputs", "speed_kmh,gd_n0_m3", "--outputs", "y3_travel_rms_m",
+                         "--test", test, "--fit-json", str(path))) == 0
+    document = json.loads(path.read_text())
+    assert document["inputs"] == ["speed_kmh", "gd_n0_m3"]
+    assert document["rel_rmse_formula"]["name"] == "rmse_over_mean"
+    entry = document["responses"]["y3_travel_rms_m"]
+    assert entry["best"] in entry["surfaces"] and entry["best_by_test"] in ("prsm", "kriging", "rbfnn")
+    surface = entry["surfaces"]["kriging"]
+    assert len(surface["x1"]) == len(surface["x2"]) == 41 and all(len(row) == 41 for row in surface["z"])
+    assert surface["x1"][0] == pytest.approx(min(surface["x1"])) and surface["x2"][-1] == max(surface["x2"])
+
+
 def problem_of(args):
     with pytest.raises(InputError) as error:
         fit.run(args)

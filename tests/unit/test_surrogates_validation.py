@@ -74,6 +74,10 @@ def test_evaluate_with_and_without_test_points(quadratic_design):
     assert result["rmse"] >= 0 and result["q2_loo"] <= 1.0 and result["rmse_loo"] > 0
     with pytest.raises(ValueError, match="unknown relative-RMSE formula"):
         evaluate(model, X, y, rel_rmse_formula="nope")
+    with pytest.raises(ValueError, match="y_test has a non-finite value .* at row 1"):
+        evaluate(model, X, y, X[:3], [1.0, np.nan, 2.0])
+    with pytest.raises(ValueError, match="row 0, column 1"):
+        evaluate(model, X, y, [[20.0, np.nan]], [1.0])
 
 
 def test_fold_models_are_fitted_on_each_split(quadratic_design):

@@ -8,6 +8,7 @@ import pytest
 
 from study.config.terrain import Iso8608Terrain, TrenchTerrain, WallTerrain
 from study.terrain import build_terrain
+from study.terrain.mesh import SurfaceGrid
 
 
 @pytest.fixture(scope="module")
@@ -89,6 +90,16 @@ def test_csv_export_round_trips(trench, tmp_path):
     np.testing.assert_array_equal(triangles[:, 1:4].astype(int), trench.mesh.triangles)
     np.testing.assert_allclose(triangles[:, 4:7], trench.mesh.normals, atol=1e-8)
     np.testing.assert_allclose(triangles[:, 7], trench.mesh.friction)
+
+
+def test_the_papers_example_16_nodes_make_14_triangles():
+    """Paper, section 3: 16 pavement nodes (Table 4) joined into 14 triangles (Table 5), i.e. two rows
+    of 8 nodes along the road."""
+    x = np.arange(8.0)
+    grid = SurfaceGrid(x, np.array([-2.5, 2.5]), np.column_stack([0.1 * np.sin(x)] * 2), np.full(7, 0.9))
+    mesh = grid.mesh()
+    assert mesh.points.shape == (16, 3) and mesh.triangles.shape == (14, 3)
+    assert np.all(mesh.normals[:, 2] > 0)
 
 
 def test_triangle_counts_stay_reasonable():

@@ -1,4 +1,5 @@
 """Threshold speeds: root finding, range cases, bands, ride-limited and obstacle-rated speeds."""
+import json
 import math
 
 import numpy as np
@@ -8,7 +9,8 @@ from study.surrogates.prsm import ResponseSurface
 from study.surrogates.rbfnn import RBFNetwork
 from study.surrogates.validation import fold_models
 from study.thresholds import (ABOVE_STUDIED_RANGE, BELOW_STUDIED_RANGE, RIDE_THRESHOLDS, WITHIN_RANGE,
-                              obstacle_rated_speeds, ride_limited_speeds, threshold_speed)
+                              obstacle_document, obstacle_rated_speeds, ride_document, ride_limited_speeds,
+                              threshold_speed)
 
 SPEEDS = (10.0, 60.0)
 
@@ -83,11 +85,12 @@ class LinearRide:
         return (mean, np.full(len(X), 0.01)) if return_std else mean
 
 
+GAINS = {"y1_driver_av_mps2": 0.02, "y2_driver_awz_mps2": 0.02, "y3_travel_rms_m": 0.001, "y4_gunner_av_mps2": 0.01}
+
+
 @pytest.mark.parametrize("input_names", [("speed_kmh", "gd_n0_m3"), ("gd_n0_m3", "speed_kmh")])
 def test_ride_limited_speed_is_the_lowest_index_and_names_it(input_names):
-    gains = {"y1_driver_av_mps2": 0.02, "y2_driver_awz_mps2": 0.02, "y3_travel_rms_m": 0.001,
-             "y4_gunner_av_mps2": 0.01}
-    models = {name: LinearRide(g, input_names) for name, g in gains.items()}
+    models = {name: LinearRide(g, input_names) for name, g in GAINS.items()}
     rows = ride_limited_speeds(models, [1e-3, 0.5e-3, 1e-5, 1e-1], SPEEDS, input_names=input_names)
     # roughness 1e-3: speeds y1 50, y2 34.5, y3 120 (above), y4 75 (above) -> y2 at 34.5 km/h
     first = rows[0]
@@ -142,10 +145,28 @@ def test_obstacle_bands_from_std_or_from_a_cv_ensemble():
     assert band.speed_low_kmh < band.speed_kmh < band.speed_high_kmh
     network = RBFNetwork().fit(X, y5)
     # the network has no predictive std: no band rather than a made-up one
-    assert obstacle_rated_speeds(network, [0.8], (3.6, 28.8), input_names=names, k_sigma=2.0)[0].result.speed_low_kmh is None
+    no_band = obstacle_rated_speeds(network, [0.8], (3.6, 28.8), input_names=names, k_sigma=2.0)[0].result
+    assert no_band.speed_low_kmh is None and no_band.speed_high_kmh is None
     members = fold_models(RBFNetwork(), X, y5, kfold=5, seed=0)
     spread = obstacle_rated_speeds(network, [0.8], (3.6, 28.8), input_names=names, ensemble=members)[0].result
     assert spread.speed_low_kmh <= spread.speed_high_kmh
     # noise of 0.3 m/s^2 on a slope of 0.5 m/s^2 per km/h is 0.6 km/h per point, averaged over the
     # ~38 points each member sees; measured spread 1.0 km/h
     assert spread.speed_high_kmh - spread.speed_low_kmh < 3.0
+
+
+def test_threshold_documents_are_plain_json():
+    names = ("speed_kmh", "gd_n0_m3")
+    models = {name: LinearRide(g, names) for name, g in GAINS.items()}
+    ride = ride_document(ride_limited_speeds(models, [1e-3, 1e-1], SPEEDS, input_names=names))
+    assert json.loads(json.dumps(ride, allow_nan=False)) == ride
+    first = ride["rows"][0]
+    assert ride["kind"] == "ride" and first["gd_n0_m3"] == 1e-3 and first["limiting_index"] == "y2_driver_awz_mps2"
+    assert first["limits"]["y3_travel_rms_m"]["status"] == ABOVE_STUDIED_RANGE
+    assert ride["rows"][1]["ride_limited_speed_kmh"] is None and ride["rows"][1]["status"] == BELOW_STUDIED_RANGE
+    X, y5 = obstacle_design()
+    surface = ResponseSurface().fit(X, y5)
+    rows = obstacle_rated_speeds(surface, [0.6], (3.6, 28.8), input_names=("height_m", "speed_kmh"))
+    obstacle = obstacle_document(rows, "height_m")
+    assert obstacle["kind"] == "obstacle" and obstacle["limit_mps2"] == 25.0
+    assert obstacle["rows"][0]["height_m"] == 0.6 and obstacle["rows"][0]["speed_kmh"] == pytest.approx(28.0)

@@ -1,0 +1,145 @@
+"""What follows a study's simulations: fit the surrogates, find the threshold speeds, build the report.
+
+``after_study(study_dir)`` reads ``study.json``, ``table.csv`` and ``test.csv`` and writes
+``fit.json`` (surrogate accuracy and surfaces), ``thresholds.json`` (ride-limited or
+obstacle-rated speeds from the best model of each response) and the HTML/Excel report. It reruns
+no simulation. Surrogates are fitted on completed runs only; a response that cannot be fitted
+(too few completed runs, constant values) is skipped with its reason printed, never guessed.
+"""
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+
+from study.errors import InputError, Problem
+
+SPEED_INPUT = "speed_kmh"
+RIDE_RESPONSES = ("y1_driver_av_mps2", "y2_driver_awz_mps2", "y3_travel_rms_m", "y4_gunner_av_mps2")
+SHOCK_RESPONSE = "y5_shock_peak_mps2"
+#: Roughness values per threshold-speed table of a road study (equally spaced over the studied range).
+RIDE_TABLE_ROWS = 6
+#: Band of the threshold speeds: Kriging's mean +- this many predictive standard deviations, else
+#: the spread of a k-fold ensemble of the best model.
+K_SIGMA = 2.0
+
+
+def after_study(study_dir: str | Path, log=print) -> dict[str, Path]:
+    """Fit, thresholds and report for a finished study folder; returns the written files by name."""
+    out = Path(study_dir)
+    meta = _read_meta(out)
+    inputs = [v["name"] for v in meta["variables"]]
+    written: dict[str, Path] = {}
+    fits = fit_study(out, meta, inputs, log)
+    if fits:
+        written["fit"] = out / "fit.json"
+        thresholds = threshold_document(meta, inputs, fits)
+        if thresholds is not None:
+            (out / "thresholds.json").write_text(json.dumps(thresholds, indent=1, allow_nan=False))
+            written["thresholds"] = out / "thresholds.json"
+    from study.report.build import build_report
+
+    written.update(build_report([out], out))
+    return written
+
+
+def fit_study(out: Path, meta: dict, inputs: list[str], log=print) -> dict:
+    """Fit every response of the study; write ``fit.json``; return response -> fit_all result."""
+    from study.surrogates.document import fit_document
+    from study.surrogates.selection import fit_all, min_training_points
+
+    if len(inputs) != 2:
+        log(f"fit: skipped, the surrogates' figures and thresholds need two design variables, not {len(inputs)}")
+        return {}
+    rel_rmse = meta.get("report", {}).get("rel_rmse", "rmse_over_mean")
+    results = {}
+    for response in meta["responses"]:
+        X, y = _completed(out / "table.csv", inputs, response)
+        Xt, yt = _completed(out / "test.csv", inputs, response) if (out / "test.csv").is_file() else (None, None)
+        if len(y) < min_training_points(len(inputs)):
+            log(f"fit: {response} skipped: {len(y)} completed runs, at least {min_training_points(len(inputs))} needed")
+            continue
+        try:
+            has_test = yt is not None and len(yt) > 0
+            results[response] = fit_all(X, y, Xt if has_test else None, yt if has_test else None,
+                                        seed=0, rel_rmse_formula=rel_rmse)
+            results[response]["training_data"] = (X, y)
+        except ValueError as exc:
+            log(f"fit: {response} skipped: {exc}")
+    if results:
+        bounds = [(v["min"], v["max"]) for v in meta["variables"]]
+        document = fit_document(results, inputs, rel_rmse, bounds)
+        (out / "fit.json").write_text(json.dumps(document, indent=1, allow_nan=False))
+    return results
+
+
+def threshold_document(meta: dict, inputs: list[str], fits: dict) -> dict | None:
+    """``thresholds.json``: ride-limited speeds (road) or obstacle-rated speeds (trench, wall)."""
+    from study import thresholds as th
+    from study.surrogates.validation import fold_models
+
+    if SPEED_INPUT not in inputs:
+        return None
+    other = next(name for name in inputs if name != SPEED_INPUT)
+    variables = {v["name"]: v for v in meta["variables"]}
+    speed_range = (variables[SPEED_INPUT]["min"], variables[SPEED_INPUT]["max"])
+    limits = meta.get("thresholds", {})
+
+    def best(response):
+        result = fits[response]
+        return result["models"][result["best"]]
+
+    def ensemble(response):
+        """A k-fold ensemble of the best model (its spread is the band) unless it is Kriging."""
+        if fits[response]["best"] == "kriging":
+            return ()
+        X, y = fits[response]["training_data"]
+        return fold_models(best(response), X, y)
+
+    if meta.get("study_type") == "road":
+        fitted = [r for r in RIDE_RESPONSES if r in fits]
+        if not fitted:
+            return None
+        values = np.linspace(variables[other]["min"], variables[other]["max"], RIDE_TABLE_ROWS)
+        rows = th.ride_limited_speeds({r: best(r) for r in fitted}, values, speed_range,
+                                      {r: limits.get(r, th.RIDE_THRESHOLDS[r]) for r in fitted},
+                                      input_names=inputs, k_sigma=K_SIGMA,
+                                      ensembles={r: ensemble(r) for r in fitted})
+        return th.ride_document(rows, roughness_name=other)
+    if meta.get("study_type") in ("trench", "wall") and SHOCK_RESPONSE in fits:
+        levels = variables[other].get("levels") or RIDE_TABLE_ROWS
+        sizes = np.linspace(variables[other]["min"], variables[other]["max"], levels)
+        rows = th.obstacle_rated_speeds(best(SHOCK_RESPONSE), sizes, speed_range,
+                                        limits.get(SHOCK_RESPONSE, th.SHOCK_LIMIT_MPS2),
+                                        input_names=inputs, k_sigma=K_SIGMA, ensemble=ensemble(SHOCK_RESPONSE))
+        return th.obstacle_document(rows, size_name=other, limit_mps2=limits.get(SHOCK_RESPONSE, th.SHOCK_LIMIT_MPS2))
+    return None
+
+
+def _completed(path: Path, inputs: list[str], response: str) -> tuple[np.ndarray, np.ndarray]:
+    """Inputs and one response of the completed rows whose response has a value."""
+    with open(path, newline="", encoding="utf-8") as f:
+        rows = [r for r in csv.DictReader(f) if r.get("outcome") == "completed" and (r.get(response) or "").strip()]
+    if not rows:
+        return np.empty((0, len(inputs))), np.empty(0)
+    X = np.array([[float(r[name]) for name in inputs] for r in rows])
+    y = np.array([float(r[response]) for r in rows])
+    keep = np.isfinite(y) & np.all(np.isfinite(X), axis=1)
+    return X[keep], y[keep]
+
+
+def _read_meta(out: Path) -> dict:
+    path = out / "study.json"
+    if not path.is_file():
+        raise InputError(Problem(str(path), 0, 0, "", "not a study folder: study.json is missing"))
+    try:
+        meta = json.loads(path.read_text())
+    except ValueError as exc:
+        raise InputError(Problem(str(path), getattr(exc, "lineno", 0), getattr(exc, "colno", 0), "",
+                                 f"malformed JSON: {exc}")) from None
+    for key in ("variables", "responses"):
+        if key not in meta:
+            raise InputError(Problem(str(path), 0, 0, key, "missing in study.json"))
+    return meta

@@ -1,0 +1,274 @@
+"""One run: scenario -> Exudyn vehicle on its terrain -> settle -> drive -> RunResult.
+
+``simulate`` is a pure function of its (picklable) scenario: it builds its own system, so it is
+safe in a worker process. Phases: ``settle_s`` at standstill (speed target 0) to static
+equilibrium, then the settled state is given the target speed (hull, wheels and track in steady
+motion) and driven for the scenario's driving time under the speed controller. The timeseries
+cover the driving phase only: ``time_s`` starts at 0 when driving starts (``settle_s`` is in the
+summary). Failures end the run early with the timeseries truncated there: ``failed`` for
+divergence, a solver error or pad penetration beyond the limit (the model is no longer valid);
+``not_passed`` for stuck (hung on an obstacle, no traction) or tipped.
+"""
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from study import MODEL_VERSION
+from study.results import RunResult
+
+CHANNELS = (
+    ["time_s", "x_m", "speed_mps", "driver_ax_mps2", "driver_ay_mps2", "driver_az_mps2",
+     "gunner_ax_mps2", "gunner_ay_mps2", "gunner_az_mps2", "hull_az_mps2", "pitch_rad", "roll_rad",
+     "travel_wheel1_m"]
+    + [f"load_wheel{i}_{s}_n" for s in ("left", "right") for i in range(1, 7)]
+    + ["sprocket_torque_left_nm", "sprocket_torque_right_nm", "hull_lateral_m", "track_slip"])
+
+
+class _Stop(Exception):
+    """Raised inside the run to end it with an outcome (never leaves :func:`simulate`)."""
+
+    def __init__(self, outcome: str, reason: str):
+        super().__init__(reason)
+        self.outcome, self.reason = outcome, reason
+
+
+def simulate(scenario, progress: bool = False, log=None) -> RunResult:
+    """Simulate one :class:`~study.config.scenario.RunScenario`; never raises.
+
+    ``progress``: show a tqdm bar over simulated time; ``log``: a ``logging.Logger`` or a callable
+    taking one message string, or None.
+    """
+    wall0 = time.perf_counter()
+    run = _Run(scenario, progress, log)
+    try:
+        run.execute()
+    except _Stop as stop:
+        run.outcome, run.reason = stop.outcome, stop.reason
+    except Exception as exc:  # a solver or model error is a failed run, not a crash of the caller
+        run.outcome, run.reason = "failed", f"{type(exc).__name__}: {exc} (t = {run.t_drive:.3f} s)"
+    finally:
+        run.close()
+    return run.result(time.perf_counter() - wall0)
+
+
+class _Run:
+    def __init__(self, scenario, progress: bool, log):
+        self.sc = scenario
+        self.progress = progress
+        self.log = log
+        self.outcome, self.reason = "completed", ""
+        self.t_drive = 0.0
+        self.rows: list[list[float]] = []
+        self.model = None
+        self.bar = None
+        self.static = None
+        self.stats = {"max_penetration_m": 0.0, "max_shoe_lateral_offset_m": 0.0, "simulated_time_s": 0.0}
+
+    def say(self, msg: str) -> None:
+        if self.log is None:
+            return
+        (self.log.info if hasattr(self.log, "info") else self.log)(msg)
+
+    # -- set-up -------------------------------------------------------------------------------------------
+    def execute(self) -> None:
+        from study.terrain.build import build_terrain
+        from study.vehicle.builder import build_vehicle
+        from study.vehicle.drive import SpeedController
+        from study.vehicle.probe import Probe
+
+        sc, spec, sol = self.sc, self.sc.vehicle, self.sc.solver
+        t0 = time.perf_counter()
+        self.drive_time = float(sc.drive_time_s) if hasattr(sc, "drive_time_s") else float(sc.duration_s)
+        target = sc.speed_kmh / 3.6
+        terrain = build_terrain(sc.terrain, max_dx_m=0.5 * spec.track.pitch_m,
+                                road_width_m=spec.track.gauge_m + spec.track.width_m + 1.5)
+        self.terrain = terrain
+        x_hi = min(float(terrain.length_m) + 0.0, target * self.drive_time + 20.0)
+        x_range = (-10.0, max(x_hi, 15.0))
+        pts, tris, mu = _crop(terrain.mesh, *x_range)
+        foot = np.linspace(-3.0, 3.0, 25)
+        start_z = float(np.max(terrain.height(foot[:, None], np.array([[-0.5], [0.5]]).T * spec.track.gauge_m)))
+        self.model = m = build_vehicle(spec, pts, tris, mu, start_height_m=start_z,
+                                       friction_regularisation_mps=sol.friction_regularisation_mps,
+                                       cell_size_m=sol.contact_cell_size_m, x_range_m=x_range)
+        m.contact.computeContactForces = True
+        self.probe = Probe(m)
+        self.ctrl = SpeedController(spec.drive, spec.sprocket_pitch_radius_m)
+        self.say(f"built {m.counts} in {time.perf_counter() - t0:.1f} s")
+
+        h = sol.step_size_s
+        self.h = h
+        self.sample_every = max(1, int(round(1.0 / (sc.sample_rate_hz * h))))
+        self.check_every = max(1, int(round(sol.check_interval_s / h)))
+        if self.progress:
+            from tqdm import tqdm
+            self.bar = tqdm(total=round(sc.settle_s + self.drive_time, 3), unit="sim s", desc=sc.name)
+        self.bar_t = 0.0
+
+        self.phase = "settle"
+        self._solve(0.0, sc.settle_s)
+        from study.vehicle.probe import impose_forward_speed
+        self.static = self.probe.static_state()
+        pos, _, rot, _ = self.probe.hull()
+        self.x0, self.y0 = float(pos[0]), float(pos[1])
+        self.yaw0 = self.probe.angles(rot)[2]
+        impose_forward_speed(m, target)
+        self.ctrl.target_mps = target
+        self.target = target
+        self.slow_since = None
+        self.phase = "drive"
+        self._solve(sc.settle_s, sc.settle_s + self.drive_time)
+
+    def _solve(self, t_start: float, t_end: float) -> None:
+        from study.vehicle.exu import exu
+
+        n = int(round((t_end - t_start) / self.h))
+        if n <= 0:
+            return
+        sol = self.sc.solver
+        s = exu.SimulationSettings()
+        s.timeIntegration.startTime = t_start
+        s.timeIntegration.endTime = t_start + n * self.h
+        s.timeIntegration.numberOfSteps = n
+        s.timeIntegration.verboseMode = 0
+        s.timeIntegration.explicit.computeMassMatrixInversePerBody = True
+        s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+        s.solution.file.write = False
+        s.parallel.numberOfThreads = sol.threads
+        if sol.integrator == "dopri5":
+            s.timeIntegration.automaticStepSize = True
+            s.timeIntegration.initialStepSize = self.h
+        solver = {"rk44": exu.DynamicSolverType.RK44, "rk33": exu.DynamicSolverType.RK33,
+                  "dopri5": exu.DynamicSolverType.DOPRI5}[sol.integrator]
+        self.t_start, self.step = t_start, 0
+        self.stop: _Stop | None = None
+        self.model.mbs.SetPreStepUserFunction(self._pre_step)
+        ok = self.model.mbs.SolveDynamic(s, solverType=solver)
+        if self.stop is not None:
+            raise self.stop
+        if not ok:
+            raise _Stop("failed", f"solver did not finish ({self.phase}, t = {self.t_drive:.3f} s)")
+
+    # -- every step ---------------------------------------------------------------------------------------
+    def _pre_step(self, mbs, t: float) -> bool:
+        try:
+            self._control(mbs, t)
+            return True
+        except _Stop as stop:
+            self.stop = stop
+            return False
+
+    def _control(self, mbs, t: float) -> None:
+        p = self.probe
+        ts = float(mbs.systemData.GetTime())
+        self.t_drive = ts - self.sc.settle_s
+        self.stats["simulated_time_s"] = ts
+        pos, vel, rot, om = p.hull()
+        if not (np.all(np.isfinite(pos)) and np.all(np.isfinite(vel)) and np.all(np.isfinite(om))):
+            raise _Stop("failed", f"divergence: non-finite hull state at t = {self.t_drive:.3f} s ({self.phase})")
+        roll, pitch, yaw = p.angles(rot)
+        speed = float(vel @ rot[:, 0])
+        omegas = p.sprocket_omegas(rot, om)
+        driving = self.phase == "drive"
+        dyaw = math.remainder(yaw - self.yaw0, 2 * math.pi) if driving else 0.0
+        lateral = float(pos[1] - self.y0) if driving else 0.0
+        tl, tr = self.ctrl.update(ts, speed, dyaw, float(om[2]) if driving else 0.0, omegas, lateral)
+        for side, tq in zip(self.model.sides, (tl, tr)):
+            mbs.SetLoadParameter(side.sprocket_load, "loadVector", [0.0, tq, 0.0])
+            mbs.SetLoadParameter(side.hull_load, "loadVector", [0.0, -tq, 0.0])
+        self.step += 1
+        if self.step % self.check_every == 0:
+            self._check(ts, pos, rot, roll, pitch, speed)
+        if driving and (self.step - 1) % self.sample_every == 0:
+            self._sample(pos, vel, rot, roll, pitch, speed, omegas, tl, tr)
+        if self.bar is not None and ts - self.bar_t >= 0.05:
+            self.bar.update(round(ts - self.bar_t, 3))
+            self.bar_t = ts
+
+    def _check(self, ts, pos, rot, roll, pitch, speed) -> None:
+        sol = self.sc.solver
+        shoes = self.probe.shoe_positions()  # (2, N, 3)
+        if not np.all(np.isfinite(shoes)):
+            raise _Stop("failed", f"divergence: non-finite shoe state at t = {self.t_drive:.3f} s ({self.phase})")
+        ground = self.terrain.height(shoes[..., 0], shoes[..., 1])
+        depth = float(np.max(ground + self.probe.pad_radius - shoes[..., 2]))
+        self.stats["max_penetration_m"] = max(self.stats["max_penetration_m"], depth)
+        if depth > sol.penetration_limit_m:
+            raise _Stop("failed", f"penetration {depth * 1000:.0f} mm beyond the limit at t = {self.t_drive:.3f} s")
+        local = (shoes - pos) @ rot  # hull frame
+        offset = float(np.max(np.abs(local[..., 1] - np.array([s.y_m for s in self.model.sides])[:, None])))
+        self.stats["max_shoe_lateral_offset_m"] = max(self.stats["max_shoe_lateral_offset_m"], offset)
+        limit = math.radians(sol.tip_limit_deg)
+        if abs(roll) > limit or abs(pitch) > limit:
+            raise _Stop("not_passed", f"tipped: roll {math.degrees(roll):.0f} deg, pitch {math.degrees(pitch):.0f} deg "
+                                      f"at t = {self.t_drive:.3f} s")
+        if self.phase == "drive":
+            if speed < sol.stuck_speed_fraction * self.target:
+                self.slow_since = ts if self.slow_since is None else self.slow_since
+                if ts - self.slow_since >= sol.stuck_time_s:
+                    raise _Stop("not_passed", f"stuck: speed below {sol.stuck_speed_fraction:.0%} of the target "
+                                              f"for {sol.stuck_time_s:g} s at t = {self.t_drive:.3f} s, "
+                                              f"x = {pos[0] - self.x0:.2f} m")
+            else:
+                self.slow_since = None
+
+    def _sample(self, pos, vel, rot, roll, pitch, speed, omegas, tl, tr) -> None:
+        p, m = self.probe, self.model
+        driver, gunner = p.seat_accelerations(rot)
+        a_cm = p.hull_acceleration()
+        loads = p.wheel_loads()
+        w1 = p.wheel_position(m.sides[0].wheels[0])
+        travel = float((rot.T @ (w1 - pos))[2] - m.wheel_local_m[0, 2])
+        chain = 0.5 * (omegas[0] + omegas[1]) * m.spec.sprocket_pitch_radius_m
+        slip = 1.0 - speed / chain if abs(chain) > 0.1 else 0.0
+        self.rows.append([self.t_drive, pos[0] - self.x0, speed, *driver, *gunner, a_cm[2], pitch, roll, travel,
+                          *loads[0], *loads[1], tl, tr, pos[1] - self.y0, slip])
+
+    # -- result -------------------------------------------------------------------------------------------
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+        if self.model is not None:
+            self.model.mbs.SetPreStepUserFunction(0)
+
+    def result(self, wall: float) -> RunResult:
+        ts = {}
+        if self.rows:
+            data = np.asarray(self.rows, float)
+            ts = {name: data[:, i].copy() for i, name in enumerate(CHANNELS)}
+        sol = self.sc.solver
+        sim = float(self.stats["simulated_time_s"])
+        summary = {
+            "model_version": MODEL_VERSION, "outcome": self.outcome, "reason": self.reason,
+            "settle_s": float(self.sc.settle_s), "time_base": "time_s = 0 when driving starts; settling excluded",
+            "simulated_time_s": sim, "driving_time_s": max(sim - float(self.sc.settle_s), 0.0),
+            "wall_time_s": wall, "real_time_factor": sim / wall if wall > 0 else None,
+            "solver": sol.model_dump(), "speed_target_mps": self.sc.speed_kmh / 3.6,
+            "max_penetration_m": self.stats["max_penetration_m"],
+            "max_shoe_lateral_offset_m": self.stats["max_shoe_lateral_offset_m"],
+        }
+        if self.static is not None:
+            summary["static"] = self.static
+        if self.model is not None:
+            c = self.model.counts
+            summary.update(bodies=c["bodies"], coordinates=c["coordinates"],
+                           contacts={"spheres": c["contact_spheres"], "static_triangles": c["static_triangles"],
+                                     "dynamic_triangles": c["dynamic_triangles"]})
+        if ts:
+            summary.update(mean_speed_mps=float(np.mean(ts["speed_mps"])), mean_track_slip=float(np.mean(ts["track_slip"])),
+                           max_abs_lateral_m=float(np.max(np.abs(ts["hull_lateral_m"]))),
+                           distance_m=float(ts["x_m"][-1]))
+        return RunResult(self.outcome, self.reason, ts, summary)
+
+
+def _crop(mesh, x_lo: float, x_hi: float):
+    """Triangles of ``mesh`` touching lo <= x <= hi: points (N, 3), triangles (M, 3), friction (M,)."""
+    tri = np.asarray(mesh.triangles)
+    x = np.asarray(mesh.points)[tri, 0]
+    keep = (x.max(axis=1) >= x_lo) & (x.min(axis=1) <= x_hi)
+    tri, mu = tri[keep], np.asarray(mesh.friction)[keep]
+    used, inverse = np.unique(tri, return_inverse=True)
+    return np.asarray(mesh.points)[used], inverse.reshape(tri.shape), mu

@@ -1,0 +1,142 @@
+"""Read the vehicle state from a running Exudyn system: hull motion, seat accelerations, wheel loads,
+sprocket speeds, shoe positions; and impose a forward speed on the settled vehicle.
+
+Angles (ISO 8855, x forward, y left, z up): roll about x (positive: right side down), pitch
+about y (positive: nose down), yaw about z (positive: heading to the left) [rad]. "Hull frame" vectors
+are world vectors rotated by R^T of the hull.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from study.vehicle import geometry
+from study.vehicle.builder import GRAVITY_MPS2, Body, VehicleModel
+from study.vehicle.exu import exu
+
+OVT = exu.OutputVariableType
+
+
+class Probe:
+    """Fast state access for one built model (reads the ODE2 vectors and a few outputs)."""
+
+    def __init__(self, model: VehicleModel):
+        self.m = model
+        self.mbs = model.mbs
+        sp = model.spec
+        self.seats = [list(sp.seats.driver_m), list(sp.seats.gunner_m)]
+        self.shoe_idx = np.array([[b.ode2 for b in side.shoes] for side in model.sides])  # (2, N)
+        self.shoe_ref = np.array([[b.position for b in side.shoes] for side in model.sides])  # (2, N, 3)
+        self.pad_radius = sp.track.pad_radius_m
+        self.rp = sp.sprocket_pitch_radius_m
+
+    # -- hull -------------------------------------------------------------------------------------------
+    def hull(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Hull CoM position (3,), velocity (3,) [m, m/s], rotation matrix (3, 3), angular velocity (3,) [rad/s], world."""
+        n = self.m.hull.node
+        g = self.mbs.GetNodeOutput
+        return (np.asarray(g(n, OVT.Position)), np.asarray(g(n, OVT.Velocity)),
+                np.asarray(g(n, OVT.RotationMatrix)).reshape(3, 3), np.asarray(g(n, OVT.AngularVelocity)))
+
+    @staticmethod
+    def angles(rot: np.ndarray) -> tuple[float, float, float]:
+        """(roll, pitch, yaw) [rad] of a hull rotation matrix (z-y-x Tait-Bryan)."""
+        return (math.atan2(rot[2, 1], rot[2, 2]), math.asin(max(-1.0, min(1.0, -rot[2, 0]))),
+                math.atan2(rot[1, 0], rot[0, 0]))
+
+    def seat_accelerations(self, rot: np.ndarray) -> list[np.ndarray]:
+        """Driver and gunner seat accelerations in the hull frame, gravity excluded [m/s^2]."""
+        out = []
+        for p in self.seats:
+            a = np.asarray(self.mbs.GetObjectOutputBody(self.m.hull.body, OVT.Acceleration, localPosition=p))
+            out.append(rot.T @ a)
+        return out
+
+    def hull_acceleration(self) -> np.ndarray:
+        """Hull CoM acceleration, world [m/s^2] (gravity excluded)."""
+        return np.asarray(self.mbs.GetNodeOutput(self.m.hull.node, OVT.Acceleration))
+
+    # -- running gear -----------------------------------------------------------------------------------
+    def sprocket_omegas(self, rot: np.ndarray, omega_hull: np.ndarray) -> tuple[float, float]:
+        """Left and right sprocket speeds relative to the hull about the axle [rad/s]."""
+        y = rot[:, 1]
+        return tuple(float(np.dot(np.asarray(self.mbs.GetNodeOutput(s.sprocket.node, OVT.AngularVelocity)) - omega_hull, y))
+                     for s in self.m.sides)
+
+    def wheel_loads(self) -> np.ndarray:
+        """Vertical contact force on each road wheel (2, count), left first, front first [N] (upward positive)."""
+        f = self.m.contact.GetSystemODE2RhsContactForces(copy=False)
+        return np.array([[f[w.ode2 + 2] for w in side.wheels] for side in self.m.sides])
+
+    def wheel_position(self, body: Body) -> np.ndarray:
+        """World position of a body's node [m]."""
+        return np.asarray(self.mbs.GetNodeOutput(body.node, OVT.Position))
+
+    def static_state(self) -> dict:
+        """Equilibrium figures (JSON-able): road-wheel loads [N] (left, right; front first), their sum
+        and the total ground reaction over the vehicle weight [-], arm angles below horizontal [deg],
+        hull CoM height [m] and pitch [rad]."""
+        m = self.m
+        pos, _, rot, _ = self.hull()
+        loads = self.wheel_loads()
+        f = m.contact.GetSystemODE2RhsContactForces(copy=False)
+        weight = m.spec.total_mass_kg * GRAVITY_MPS2
+        ground = sum(f[b.ode2 + 2] for b in m.bodies)
+        angles = []
+        for side in m.sides:
+            row = []
+            for w, (xp, zp) in zip(side.wheels, m.geo.pivots):
+                d = rot.T @ (self.wheel_position(w) - pos)
+                row.append(math.degrees(math.atan2(zp - d[2], xp - d[0])))
+            angles.append(row)
+        return {"wheel_loads_n": loads.tolist(), "wheel_load_sum_over_weight": float(loads.sum() / weight),
+                "ground_reaction_over_weight": float(ground / weight), "arm_angles_deg": angles,
+                "hull_height_m": float(pos[2]), "pitch_rad": self.angles(rot)[1], "weight_n": weight}
+
+    def shoe_positions(self) -> np.ndarray:
+        """Shoe centres (2, N, 3), world [m]."""
+        q = self.mbs.systemData.GetODE2Coordinates()
+        idx = self.shoe_idx[..., None] + np.arange(3)
+        return self.shoe_ref + q[idx]
+
+
+def impose_forward_speed(model: VehicleModel, speed_mps: float) -> None:
+    """Set the current state as initial state with every body moving as in steady driving at
+    ``speed_mps`` along the hull's x: hull and axles translate, wheels roll, the track circulates
+    (each shoe moves towards its predecessor's place: relative speed ``speed_mps`` along the loop)."""
+    mbs, sp = model.mbs, model.spec
+    q = np.asarray(mbs.systemData.GetODE2Coordinates())
+    v = np.zeros_like(q)
+    rot_h = np.asarray(mbs.GetNodeOutput(model.hull.node, OVT.RotationMatrix)).reshape(3, 3)
+    vx = speed_mps * rot_h[:, 0]
+    y_h = rot_h[:, 1]
+
+    def set_body(b: Body, vel: np.ndarray, omega_world: np.ndarray):
+        r = np.asarray(mbs.GetNodeOutput(b.node, OVT.RotationMatrix)).reshape(3, 3)
+        v[b.ode2:b.ode2 + 3] = vel
+        v[b.ode2 + 3:b.ode2 + 6] = r.T @ omega_world
+
+    set_body(model.hull, vx, np.zeros(3))
+    p = sp.track.pitch_m
+    idler_wrap = geometry.wrap_radius(sp.idler.radius_m, sp.track.pad_radius_m, p)
+    for side in model.sides:
+        set_body(side.sprocket, vx, y_h * speed_mps / sp.sprocket_pitch_radius_m)
+        set_body(side.idler, vx, y_h * speed_mps / idler_wrap)
+        for w in side.wheels:
+            set_body(w, vx, y_h * speed_mps / sp.road_wheels.radius_m)
+        for a in side.arms:
+            set_body(a, vx, np.zeros(3))
+        for r in side.rollers:
+            set_body(r, vx, y_h * speed_mps / sp.support_rollers.radius_m)
+        pos = np.array([mbs.GetNodeOutput(s.node, OVT.Position) for s in side.shoes])
+        rots = [np.asarray(mbs.GetNodeOutput(s.node, OVT.RotationMatrix)).reshape(3, 3) for s in side.shoes]
+        ang = np.unwrap([math.atan2(r[0, 2], r[0, 0]) for r in rots])
+        n = len(side.shoes)
+        for i, s in enumerate(side.shoes):
+            prev, nxt = (i - 1) % n, (i + 1) % n
+            dv = speed_mps * (pos[prev] - pos[nxt]) / (2.0 * p)
+            da = math.remainder(ang[prev] - ang[nxt], 2.0 * math.pi)
+            set_body(s, vx + dv, y_h * speed_mps * da / (2.0 * p))
+    mbs.systemData.SetODE2Coordinates(q, configuration=exu.ConfigurationType.Initial)
+    mbs.systemData.SetODE2Coordinates_t(v, configuration=exu.ConfigurationType.Initial)

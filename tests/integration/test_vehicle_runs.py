@@ -1,0 +1,63 @@
+"""Short real runs of the full 231-body model (about 25-40 wall s per simulated s on a shared
+2-core machine): static equilibrium, a short straight drive, and the failure path."""
+from pathlib import Path
+
+import numpy as np
+import pytest
+from ruamel.yaml import YAML
+
+from study.config.scenario import RunScenario
+from study.simulate import CHANNELS, simulate
+
+REFERENCE = Path(__file__).resolve().parents[2] / "scenarios" / "vehicles" / "reference.yaml"
+
+
+def scenario(**kw) -> RunScenario:
+    data = dict(vehicle=YAML(typ="safe").load(REFERENCE.read_text()), terrain={"type": "flat", "length_m": 60.0})
+    data.update(kw)
+    return RunScenario.model_validate(data)
+
+
+@pytest.fixture(scope="module")
+def settled():
+    return simulate(scenario(speed_kmh=1.0, duration_s=0.01, settle_s=1.5))
+
+
+def test_static_equilibrium(settled):
+    assert settled.outcome == "completed", settled.reason
+    st = settled.summary["static"]
+    assert st["ground_reaction_over_weight"] == pytest.approx(1.0, abs=0.02)
+    assert st["wheel_load_sum_over_weight"] == pytest.approx(1.0, abs=0.02)
+    spec = scenario(speed_kmh=1.0, duration_s=0.01).vehicle.suspension
+    bump = -np.degrees(np.arcsin(np.sin(np.radians(spec.static_arm_angle_deg)) - spec.design_travel_m / spec.arm_length_m))
+    angles = np.asarray(st["arm_angles_deg"])
+    assert np.all(angles < spec.installation_angle_deg) and np.all(angles > -bump)
+    assert np.all(np.abs(angles - spec.static_arm_angle_deg) < 5.0)
+
+
+def test_summary_contract(settled):
+    s = settled.summary
+    for key in ("bodies", "coordinates", "contacts", "solver", "wall_time_s", "simulated_time_s",
+                "real_time_factor", "outcome", "reason", "model_version", "settle_s"):
+        assert key in s
+    assert s["bodies"] >= 220
+    assert set(settled.timeseries) == set(CHANNELS)
+
+
+def test_short_drive_holds_speed():
+    r = simulate(scenario(speed_kmh=30.0, duration_s=1.0, settle_s=0.5, sample_rate_hz=500.0))
+    assert r.outcome == "completed", r.reason
+    ts = r.timeseries
+    dt = np.diff(ts["time_s"])
+    assert np.allclose(dt, 1 / 500.0, rtol=1e-6) and ts["time_s"][0] == pytest.approx(0.0, abs=1e-9)
+    assert np.mean(ts["speed_mps"]) == pytest.approx(30 / 3.6, rel=0.03)
+    assert abs(np.mean(ts["track_slip"])) < 0.05
+    assert np.max(np.abs(ts["hull_lateral_m"])) < 0.05
+    assert r.summary["max_shoe_lateral_offset_m"] < 0.02
+
+
+def test_divergence_is_a_failed_run_not_an_exception():
+    r = simulate(scenario(speed_kmh=30.0, duration_s=0.2, settle_s=0.05, solver={"step_size_s": 2e-3}))
+    assert r.outcome == "failed"
+    assert r.reason
+    assert all(np.all(np.isfinite(v)) for v in r.timeseries.values())

@@ -1,0 +1,153 @@
+"""The HTML report, parsed with the standard library: every table and figure present by id, inline
+SVG figures, no external resource, runs that did not complete marked, missing data stated,
+escaping, and reproducible output."""
+from __future__ import annotations
+
+import json
+from html.parser import HTMLParser
+
+import pytest
+from test_report_data import ROAD_FAILED, ROAD_RESPONSES, built_reports, write_wall_study
+
+from study.report.build import build_report
+
+
+class Page(HTMLParser):
+    """Collects elements by id, the ids inside each figure, classes of rows and cells, links."""
+
+    def __init__(self, text: str):
+        super().__init__()
+        self.ids: list[str] = []
+        self.tags: dict[str, str] = {}
+        self.svg_in: dict[str, int] = {}
+        self.classes: list[tuple[str, str, str]] = []   # (table id, tag, class)
+        self.links: list[str] = []
+        self.resources: list[tuple[str, str]] = []
+        self.text: list[str] = []
+        self._figure: list[str] = []
+        self.feed(text)
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if "id" in a:
+            self.ids.append(a["id"])
+            self.tags[a["id"]] = tag
+        if tag == "figure":
+            self._figure.append(a.get("id", ""))
+        if tag == "svg" and self._figure:
+            self.svg_in[self._figure[-1]] = self.svg_in.get(self._figure[-1], 0) + 1
+        if "class" in a and self._figure and tag in ("tr", "td"):
+            self.classes.append((self._figure[-1], tag, a["class"]))
+        if tag == "a" and "href" in a:
+            self.links.append(a["href"])
+        if tag in ("script", "link", "img", "iframe", "object", "embed") or (tag in ("image", "use") and (
+                a.get("href") or a.get("xlink:href") or "").startswith(("http", "//", "file"))):
+            self.resources.append((tag, str(a)))
+
+    def handle_endtag(self, tag):
+        if tag == "figure" and self._figure:
+            self._figure.pop()
+
+    def handle_data(self, data):
+        self.text.append(data)
+
+    @property
+    def all_text(self) -> str:
+        return " ".join(self.text)
+
+
+@pytest.fixture(scope="module")
+def reports(tmp_path_factory):
+    return built_reports(tmp_path_factory)
+
+
+@pytest.fixture(scope="module")
+def pages(reports):
+    return {name: Page(r["html"].read_text(encoding="utf-8")) for name, r in reports.items()}
+
+
+def test_road_report_has_every_table_and_figure(pages):
+    page = pages["road"]
+    for table in ("table-1", "table-6", "table-7", "table-8", "table-11", "table-12", "table-13", "table-14",
+                  "table-15", "threshold-speeds", "test-points", "runs", "model-summary", "assumptions", "provenance"):
+        assert page.tags.get(table) == "figure", table
+    surfaces = {"figure-24-y1_driver_av_mps2-prsm", "figure-26-y1_driver_av_mps2-rbfnn",
+                "figure-25-y2_driver_awz_mps2-kriging", "figure-26-y3_travel_rms_m-rbfnn",
+                "figure-24-y4_gunner_av_mps2-prsm"}
+    figures = surfaces | {"figure-threshold-uneven_road", "figure-psd-uneven_road-gear-3-road"}
+    for fig in figures:
+        assert page.svg_in.get(fig) == 1, fig
+    assert {i for i in page.ids if i.startswith("figure-2") and page.tags[i] == "figure"} == surfaces
+
+
+def test_obstacle_reports_have_their_tables_and_figures(pages):
+    trench, wall = pages["trench"], pages["wall"]
+    for fig in ("figure-27-y5_shock_peak_mps2-rbfnn", "figure-y5-speed-trench", "figure-threshold-trench"):
+        assert trench.svg_in.get(fig) == 1, fig
+    assert {"table-9", "table-16", "threshold-speeds"} <= set(trench.ids) and "table-6" not in trench.ids
+    assert wall.svg_in.get("figure-28-y5_shock_peak_mps2-prsm") == 1
+    assert {"table-10", "table-17"} <= set(wall.ids)
+
+
+def test_combined_report_has_all_studies_and_unique_ids(pages):
+    page = pages["combined"]
+    for table in ("table-6", "table-9", "table-10", "table-14", "table-15", "table-16", "table-17",
+                  "threshold-speeds-uneven_road", "threshold-speeds-trench", "threshold-speeds-wall"):
+        assert table in page.ids, table
+    assert len(page.ids) == len(set(page.ids))
+    assert all(link.startswith("#") and link[1:] in page.ids for link in page.links)
+
+
+def test_report_is_self_contained(pages):
+    for page in pages.values():
+        assert page.resources == []
+        assert all(link.startswith("#") for link in page.links)
+
+
+def test_failed_and_not_passed_runs_are_marked(pages):
+    road = pages["road"]
+    failed_rows = [c for t, tag, c in road.classes if t == "table-6" and tag == "tr" and "run-failed" in c]
+    assert len(failed_rows) == len(ROAD_FAILED)
+    assert all(reason in road.all_text for reason in ROAD_FAILED.values())
+    trench = [c for t, tag, c in pages["trench"].classes if t == "table-9" and tag == "td"]
+    assert sum("run-not_passed" in c for c in trench) == 2 and sum("run-failed" in c for c in trench) == 1
+    assert "did not pass the obstacle" in pages["trench"].all_text
+
+
+def test_missing_data_is_stated_not_invented(pages):
+    trench = pages["trench"].all_text
+    for number in ("6", "7", "8", "10", "11", "14", "15", "17"):
+        assert f"Table {number} is not shown" in trench
+    assert "Table 9 is not shown" not in trench
+    road = pages["road"].all_text
+    assert "no measurement was supplied" in road
+
+
+def test_rel_rmse_formula_is_in_the_captions(pages):
+    assert "RMSE / mean(y)" in pages["road"].all_text and "RMSE / mean(y)" in pages["wall"].all_text
+
+
+def test_table_6_shows_the_values_of_table_csv(reports, pages):
+    rows = (reports["road"]["dir"] / "table.csv").read_text().splitlines()
+    assert len(rows) == 41
+    text = pages["road"].all_text
+    first = dict(zip(rows[0].split(","), rows[1].split(",")))
+    assert f"{float(first['speed_kmh']):.1f}" in text
+    assert all(f"{float(first[r]):.3f}" in text for r in ROAD_RESPONSES)
+
+
+def test_text_from_the_study_is_escaped(tmp_path):
+    d = write_wall_study(tmp_path)
+    meta = json.loads((d / "study.json").read_text())
+    meta["name"] = "<b>wall & co</b>"
+    (d / "study.json").write_text(json.dumps(meta))
+    html = build_report([d], tmp_path / "out")["html"].read_text()
+    assert "<b>wall" not in html and "&lt;b&gt;wall &amp; co&lt;/b&gt;" in html
+
+
+def test_output_is_reproducible(tmp_path, monkeypatch):
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", "1700000000")
+    d = write_wall_study(tmp_path)
+    first = build_report([d], tmp_path / "a")["html"].read_text()
+    second = build_report([d], tmp_path / "b")["html"].read_text()
+    assert first == second and "2023-11-14T22:13:20+00:00" in first

@@ -1,0 +1,97 @@
+"""Table model and builders: labels and units, marks, the comfort scale, threshold cells,
+verification without measurements, grids with a missing run, CSV output."""
+from __future__ import annotations
+
+import json
+
+import pytest
+from test_report_data import write_road_study, write_trench_study
+
+from study.report import annex_tables, study_tables
+from study.report.inputs import load_study_dir
+from study.report.tables import Column, Table, cell, footnote_mark, label_of, quantity_column, unit_of, write_csv
+
+
+def test_units_and_labels_come_from_the_names():
+    assert unit_of("speed_kmh") == "km/h" and unit_of("gd_n0_m3") == "m³" and unit_of("y3_travel_rms_m") == "m"
+    assert unit_of("y5_shock_peak_mps2") == "m/s²" and unit_of("driver_absorbed_power_w") == "W"
+    assert unit_of("surrogate") == ""
+    assert label_of("width_m") == "Trench width" and label_of("hull_mass_kg") == "hull mass"
+    col = quantity_column("speed_kmh")
+    assert col.header == "Speed [km/h]" and cell(57.6, col).text == "57.6" and cell(None, col).text == "—"
+
+
+def test_footnote_marks_run_a_to_z_then_on():
+    assert [footnote_mark(i) for i in (0, 1, 25, 26, 27, 52)] == ["a", "b", "z", "aa", "ab", "ba"]
+
+
+def test_a_row_must_fill_every_column():
+    table = Table("t", "T", "T", "", [Column("a", "A"), Column("b", "B")])
+    with pytest.raises(ValueError):
+        table.add_row([cell(1, table.columns[0])])
+
+
+def test_comfort_scale_lists_the_standard_and_the_rule_used():
+    table = study_tables.comfort_table()
+    reactions = [row[2].value for row in table.rows]
+    assert reactions[0] == "not uncomfortable" and reactions[-1] == "extremely uncomfortable" and len(reactions) == 6
+    fairly = table.rows[2]
+    assert (fairly[0].value, fairly[1].value) == (0.5, 1.0)     # the standard's range
+    assert (fairly[3].value, fairly[4].value) == (0.63, 1.0)    # the upper-bound rule's class
+    assert table.rows[-1][4].value is None and "upper-bound rule" in table.caption
+
+
+def test_threshold_cells_state_the_range_status(tmp_path):
+    speed, status = quantity_column("speed_kmh"), Column("s", "Status")
+    within = study_tables._speed_cells({"speed_kmh": 23.44, "status": "within_range", "speed_low_kmh": 21.0,
+                                        "speed_high_kmh": 25.5}, 10.0, speed, status)
+    above = study_tables._speed_cells({"speed_kmh": 60.0, "status": "above_studied_range"}, 10.0, speed, status)
+    below = study_tables._speed_cells({"speed_kmh": None, "status": "below_studied_range"}, 10.0, speed, status)
+    assert (within[0].value, within[0].text) == (23.44, "23.4 (21.0–25.5)")
+    assert (above[0].value, above[0].text, above[1].value) == (None, "≥ 60.0", "above studied range")
+    assert (below[0].value, below[0].text) == (None, "< 10.0")
+
+
+def test_ride_threshold_table_follows_thresholds_json(tmp_path):
+    data = load_study_dir(write_road_study(tmp_path))
+    table = study_tables.threshold_table(data)
+    rows = json.loads((data.directory / "thresholds.json").read_text())["rows"]
+    assert len(table.rows) == len(rows)
+    keys = [c.key for c in table.columns]
+    for row, source in zip(table.rows, rows):
+        ride = row[keys.index("ride_limited_speed_kmh")]
+        limiting = row[keys.index("limiting_index")]
+        if source["limiting_index"]:
+            assert ride.value == pytest.approx(source["ride_limited_speed_kmh"]) and limiting.text == "y1"
+        else:
+            assert ride.text.startswith("≥") and limiting.value is None
+    assert "y2 0.69 m/s²" in table.caption
+
+
+def test_verification_without_measurement_says_so(tmp_path):
+    data = load_study_dir(write_road_study(tmp_path))
+    data.verification = [{"case": "c", "terrain": "iso8608",
+                          "channels": {"az_mps2": {"sim_rms": 1.0, "meas_rms": None, "sim_dominant_hz": 2.0,
+                                                   "meas_dominant_hz": None}}}]
+    t11, t12 = annex_tables.verification_tables(data)
+    assert t11.key == "table-11" and t12.key == "table-12"
+    assert "no measurement was supplied" in t11.caption
+    sim, meas, diff = t11.rows[0][3:6]
+    assert (sim.value, meas.value, meas.mark, diff.value) == (1.0, None, "n", None)
+
+
+def test_grid_marks_a_missing_run(tmp_path):
+    d = write_trench_study(tmp_path)
+    lines = (d / "table.csv").read_text().splitlines()
+    (d / "table.csv").write_text("\n".join(lines[:10] + lines[11:]) + "\n")   # drop point 10 (2.1 m, 14.4 km/h)
+    table, why = study_tables.grid_table(load_study_dir(d))
+    assert why == "" and len(table.rows) == 8 and len(table.columns) == 9
+    assert table.rows[1][2].css == "no-run" and table.rows[1][2].value is None
+
+
+def test_csv_has_keys_values_and_footnotes(tmp_path):
+    data = load_study_dir(write_trench_study(tmp_path))
+    table, _ = study_tables.grid_table(data)
+    text = write_csv(table, tmp_path / "t.csv").read_text().splitlines()
+    assert text[0].split(",")[0] == "width_m" and len(text) == 1 + 8 + 3
+    assert text[-1].startswith("# c: point 58")

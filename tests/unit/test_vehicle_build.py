@@ -1,0 +1,54 @@
+"""The built Exudyn system (assembled, not simulated): body count, rigid-shoe tracks, contacts."""
+from pathlib import Path
+
+import numpy as np
+import pytest
+from ruamel.yaml import YAML
+
+from study.config.vehicle import VehicleSpec
+from study.vehicle.builder import build_vehicle
+from study.vehicle.exu import exu
+from study.vehicle.meshes import flat_ground_mesh
+
+REFERENCE = Path(__file__).resolve().parents[2] / "scenarios" / "vehicles" / "reference.yaml"
+
+
+@pytest.fixture(scope="module")
+def model():
+    spec = VehicleSpec.model_validate(YAML(typ="safe").load(REFERENCE.read_text()))
+    pts, tris = flat_ground_mesh(-10.0, 30.0, 4.0)
+    return build_vehicle(spec, pts, tris, np.full(len(tris), 0.9), x_range_m=(-10.0, 30.0))
+
+
+def test_at_least_220_rigid_bodies(model):
+    assert model.counts["bodies"] >= 220
+    assert model.counts["bodies"] == model.spec.body_count
+    rigid = [i for i in range(model.mbs.systemData.NumberOfObjects())
+             if model.mbs.GetObject(i)["objectType"] == "RigidBody"]
+    assert len(rigid) == model.counts["bodies"]
+    assert model.counts["coordinates"] == 6 * model.counts["bodies"]  # Lie-group rotation-vector nodes
+
+
+def test_both_tracks_are_closed_chains_of_rigid_shoes(model):
+    shoes = model.spec.track.shoes
+    assert [len(s.shoes) for s in model.sides] == [shoes, shoes]
+    pins = [i for i in range(model.mbs.systemData.NumberOfObjects())
+            if model.mbs.GetObject(i)["objectType"] == "ConnectorRigidBodySpringDamper"]
+    # shoe pins (one per shoe, closing the loop) + 4 bearings per wheel station... at least the pins
+    assert len(pins) >= 2 * shoes
+    for side in model.sides:
+        node = model.mbs.GetNode(side.shoes[0].node)
+        assert node["nodeType"] == "RigidBodyRotVecLG"
+    ys = [s.y_m for s in model.sides]
+    assert ys[0] == pytest.approx(-ys[1]) and ys[0] > 0
+
+
+def test_contact_elements(model):
+    c = model.counts
+    assert c["contact_spheres"] > 1000
+    assert c["static_triangles"] > 0 and c["dynamic_triangles"] > 0
+
+
+def test_initial_state_is_finite(model):
+    q = model.mbs.systemData.GetODE2Coordinates(configuration=exu.ConfigurationType.Initial)
+    assert np.all(np.isfinite(q))

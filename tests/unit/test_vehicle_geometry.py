@@ -1,0 +1,87 @@
+"""Belt path, loop closure, meshes and drive controller (pure numpy, no Exudyn)."""
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from ruamel.yaml import YAML
+
+from study.config.vehicle import VehicleSpec
+from study.vehicle import geometry
+from study.vehicle.drive import SpeedController
+from study.vehicle.meshes import dual_wheel_mesh, flat_ground_mesh
+
+REFERENCE = Path(__file__).resolve().parents[2] / "scenarios" / "vehicles" / "reference.yaml"
+
+
+@pytest.fixture(scope="module")
+def spec() -> VehicleSpec:
+    return VehicleSpec.model_validate(YAML(typ="safe").load(REFERENCE.read_text()))
+
+
+@pytest.fixture(scope="module")
+def geo(spec):
+    return geometry.side_geometry(spec)
+
+
+def test_loop_closes_with_exact_pitch(spec, geo):
+    pins = geo.pins
+    chords = np.linalg.norm(np.roll(pins, -1, axis=0) - pins, axis=1)
+    assert len(pins) == spec.track.shoes
+    assert np.allclose(chords, spec.track.pitch_m, atol=1e-5)
+
+
+def test_idler_moved_by_closure_is_ahead_of_the_wheels(spec, geo):
+    assert geo.idler_x > spec.road_wheels.x_m[0] + spec.road_wheels.radius_m
+    assert abs(geo.idler_x - spec.idler.x_m) < 0.5
+
+
+def test_bottom_run_lies_on_the_ground(spec, geo):
+    bottom = geo.pins[:, 1].min()
+    assert bottom == pytest.approx(spec.road_wheels.z_m - spec.road_wheels.radius_m - spec.track.pad_radius_m, abs=1e-3)
+
+
+def test_shoe_frames_point_into_the_loop(geo):
+    centres, angles = geometry.shoe_frames(geo.pins)
+    inward = np.column_stack([np.sin(angles), np.cos(angles)])  # local z of R_y(a) in (x, z)
+    to_middle = np.mean(geo.pins, axis=0) - centres
+    assert np.all(np.einsum("ij,ij->i", inward, to_middle) > 0)
+
+
+def test_sprocket_pins_sit_on_the_pitch_circle(spec, geo):
+    r = np.hypot(*(geo.pins - geo.sprocket).T)
+    assert np.sum(np.abs(r - spec.sprocket_pitch_radius_m) < 1e-6) >= 3
+
+
+def _normals(points, tris):
+    p0, p1, p2 = (points[tris[:, k]] for k in range(3))
+    return np.cross(p1 - p0, p2 - p0), (p0 + p1 + p2) / 3
+
+
+def test_dual_wheel_mesh_normals_outward():
+    pts, tris = dual_wheel_mesh(0.33, 0.14, 0.08, 48, 0.1)
+    n, c = _normals(pts, tris)
+    rim = np.abs(n[:, 1]) < 1e-12
+    radial = c[rim][:, [0, 2]]
+    assert np.all(np.einsum("ij,ij->i", n[rim][:, [0, 2]], radial) > 0)
+    faces = ~rim
+    assert np.all(n[faces][:, 1] * c[faces][:, 1] < 0)  # faces look into the gap
+
+
+def test_flat_ground_normals_up():
+    pts, tris = flat_ground_mesh(-10, 50, 3)
+    n, _ = _normals(pts, tris)
+    assert np.all(n[:, 2] > 0)
+
+
+def test_controller_limits_and_signs(spec):
+    c = SpeedController(spec.drive, spec.sprocket_pitch_radius_m, target_mps=10.0)
+    tl, tr = c.update(0.0, 0.0, 0.0, 0.0, (0.0, 0.0))
+    assert tl == pytest.approx(spec.drive.max_sprocket_torque_nm) and tr == tl
+    c = SpeedController(spec.drive, spec.sprocket_pitch_radius_m, target_mps=30.0)
+    omega = 20.0 / spec.sprocket_pitch_radius_m
+    tl, tr = c.update(0.0, 20.0, 0.0, 0.0, (omega, omega))
+    assert (tl + tr) * omega == pytest.approx(spec.drive.engine_power_w, rel=1e-9)
+    c = SpeedController(spec.drive, spec.sprocket_pitch_radius_m, target_mps=5.0)
+    tl, tr = c.update(0.0, 5.0, 0.01, 0.0, (1.0, 1.0))  # heading left: more torque on the left
+    assert tl > tr

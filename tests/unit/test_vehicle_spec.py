@@ -1,0 +1,83 @@
+"""Reference vehicle file: validates, and is consistent with the paper's surviving numbers."""
+import math
+import re
+from pathlib import Path
+
+import pytest
+from ruamel.yaml import YAML
+
+from study.config.solver import SolverSettings
+from study.config.vehicle import VehicleSpec
+from study.vehicle import geometry
+
+REFERENCE = Path(__file__).resolve().parents[2] / "scenarios" / "vehicles" / "reference.yaml"
+
+
+@pytest.fixture(scope="module")
+def spec() -> VehicleSpec:
+    return VehicleSpec.model_validate(YAML(typ="safe").load(REFERENCE.read_text()))
+
+
+@pytest.fixture(scope="module")
+def geo(spec):
+    return geometry.side_geometry(spec)
+
+
+def test_schema_comment_first_line():
+    assert REFERENCE.read_text().splitlines()[0] == "# yaml-language-server: $schema=../../schemas/vehicle.schema.json"
+
+
+def test_every_value_has_a_source_comment():
+    values = [line for line in REFERENCE.read_text().splitlines() if re.match(r"^\s+\w+: [-\d\[]", line)]
+    assert len(values) > 80
+    for line in values:
+        assert any(tag in line for tag in ("[paper]", "[derived]", "[assumed]")), line
+
+
+def test_mass_and_layout(spec):
+    assert 40_000 <= spec.total_mass_kg <= 45_000
+    assert spec.road_wheels.count == 6
+    assert spec.body_count >= 220
+    assert spec.suspension.design_travel_m == 0.36
+
+
+def test_idler_axle_height(spec):
+    height = spec.idler.z_m + geometry.ground_clearance_height(spec)
+    assert height == pytest.approx(0.74, abs=1e-9)
+
+
+def test_static_trench_width(spec, geo):
+    assert geometry.static_trench_width(spec, geo) == pytest.approx(2.68, abs=0.01)
+
+
+def test_torsion_bar_formula(spec):
+    s = spec.suspension
+    assert s.torsion_stiffness_nmprad == pytest.approx(math.pi * s.torsion_bar_diameter_m ** 4
+                                                        * s.shear_modulus_pa / (32 * s.torsion_bar_length_m))
+
+
+def test_installation_angle_carries_the_static_load(spec):
+    """Preload torque = static load x lever at the design arm angle (within 1.5 deg of bar twist)."""
+    s, rw = spec.suspension, spec.road_wheels
+    sprung = spec.total_mass_kg - 2 * rw.count * (rw.mass_kg + 0.5 * s.arm_mass_kg) - spec.track.shoes * spec.track.mass_kg
+    load = sprung * 9.81 / (2 * rw.count)
+    lever = s.arm_length_m * math.cos(math.radians(s.static_arm_angle_deg))
+    twist = math.degrees(load * lever / s.torsion_stiffness_nmprad)
+    assert s.installation_angle_deg - s.static_arm_angle_deg == pytest.approx(twist, abs=1.5)
+
+
+def test_bump_stop_within_arm_reach(spec):
+    s = spec.suspension
+    assert s.arm_length_m * math.sin(math.radians(s.static_arm_angle_deg)) < s.design_travel_m < 2 * s.arm_length_m
+
+
+def test_unknown_key_rejected(spec):
+    data = spec.model_dump()
+    data["hull"]["mass_lbs"] = 1.0
+    with pytest.raises(Exception):
+        VehicleSpec.model_validate(data)
+
+
+def test_solver_defaults():
+    s = SolverSettings()
+    assert s.integrator == "rk44" and s.step_size_s == 5e-4 and s.threads == 1
