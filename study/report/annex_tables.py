@@ -245,7 +245,7 @@ def assumptions_table(studies: list[StudyData]) -> Table:
 
 def provenance_table(data: StudyData, generated: str, workbench_version: str) -> Table:
     """Where the study's numbers come from: study file and hash, model and package versions, dates,
-    input file hashes, run counts; any other scalar study.json field is listed too."""
+    input file hashes, run counts; every other study.json field is listed too (as JSON)."""
     cols = [text_column("item", "Item"), text_column("value", "Value")]
     table = Table("provenance", "Provenance", f"Provenance of {data.name}",
                   "Versions, dates and SHA-256 hashes of the study's inputs; the run keys are in the runs table.",
@@ -265,8 +265,7 @@ def provenance_table(data: StudyData, generated: str, workbench_version: str) ->
     rows += [(f"SHA-256 of {name}", digest) for name, digest in data.file_hashes.items()]
     known = {"name", "study_type", "variables", "responses", "design", "thresholds", "surrogates",
              "package_versions", "model_version", "created", "study_file", "study_sha256", "report"}
-    rows += [(key, _text(value)) for key, value in meta.items()
-             if key not in known and isinstance(value, (str, int, float, bool))]
+    rows += [(key, _text(value)) for key, value in meta.items() if key not in known and value is not None]
     for item, value in rows:
         table.add_row([cell(item, cols[0]), cell(_text(value) if value is not None else None, cols[1])])
     return table

@@ -62,7 +62,7 @@ def _table_sheet(ws, table: Table) -> None:
     for j, col in enumerate(table.columns, start=1):
         header = col.header
         if grid:
-            header = f"{col.header} \\ {table.group_header}" if j == 1 else _number_or_text(col.label)
+            header = f"{col.header} \\ {table.group_header}" if j == 1 else col.level
         c = ws.cell(row=HEADER_ROW, column=j, value=header)
         c.font = Font(bold=True)
         c.fill = PatternFill("solid", fgColor=HEADER_FILL)
@@ -93,13 +93,6 @@ def _table_sheet(ws, table: Table) -> None:
     _widths(ws, table)
     if table.chart is not None and table.rows:
         _chart(ws, table)
-
-
-def _number_or_text(label: str):
-    try:
-        return float(label)
-    except ValueError:
-        return label
 
 
 def _widths(ws, table: Table) -> None:

@@ -16,7 +16,7 @@ import numpy as np
 
 from study.report.annex_tables import CHANNEL_LABELS
 from study.report.inputs import StudyData, surfaces_of
-from study.report.study_tables import SHOCK, SPEED
+from study.report.study_tables import SHOCK, SPEED, ride_limits
 from study.report.tables import MODEL_LABELS, label_of, short_of, unit_of
 
 #: Paper figure number of each response surface: road by surrogate (24-26), trench 27, wall 28.
@@ -162,7 +162,7 @@ def threshold_figure(data: StudyData) -> Figure | None:
         return None
     key = f"figure-threshold-{slug(data.name)}"
     rows = [r for r in t.get("rows", []) if isinstance(r, dict)]
-    limits = data.meta.get("thresholds") or {}
+    limits = ride_limits(data)
     with _rc(key):
         fig, ax = _new_figure()
         if t.get("kind") == "ride":
@@ -174,7 +174,8 @@ def threshold_figure(data: StudyData) -> Figure | None:
                 _speed_curve(ax, [(r.get(xname), (r.get("limits") or {}).get(name) or {}) for r in rows],
                              dict(color=colour, lw=1.2), label)
             ride = [(r.get(xname), {"speed_kmh": r.get("ride_limited_speed_kmh"),
-                                    "status": "within_range" if r.get("limiting_index") else "above_studied_range"})
+                                    "status": "within_range" if r.get("limiting_index") else "above_studied_range",
+                                    "speed_low_kmh": r.get("speed_low_kmh"), "speed_high_kmh": r.get("speed_high_kmh")})
                     for r in rows if r.get("ride_limited_speed_kmh") is not None]
             _speed_curve(ax, ride, dict(color="black", lw=2.6), "ride-limited speed")
             if all(isinstance(r.get(xname), (int, float)) and r[xname] > 0 for r in rows):

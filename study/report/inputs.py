@@ -34,7 +34,6 @@ class Run:
     outcome: str
     reason: str
     run_key: str
-    line: int
 
     @property
     def completed(self) -> bool:
@@ -188,7 +187,7 @@ def _parse_row(path: Path, line: int, header: list[str], row: list[str], problem
         col = sum(len(c) + 1 for c in row[:header.index("outcome")]) + 1
         problems.append(Problem(str(path), line, col, "outcome", f"{outcome!r} is not one of {', '.join(OUTCOMES)}"))
     return Run(point=cells["point"], values=values, outcome=outcome, reason=cells.get("reason", ""),
-               run_key=cells.get("run_key", ""), line=line)
+               run_key=cells.get("run_key", ""))
 
 
 def _read_json(path: Path, problems: list[Problem]) -> Any:

@@ -72,8 +72,8 @@ def points_table(data: StudyData, runs: list[Run], test: bool = False) -> Table:
         key, sheet = ("test-points", "Test points") if test else ("training-points", "Training points")
         title = f"{which.capitalize()} of the {kind + ' ' if kind else ''}study {data.name} ({len(runs)})"
     caption = (f"One row per {which[:-1]}, in design order: the design variables and the responses "
-               f"({', '.join(short_of(r) for r in data.responses) or 'none'}) from table.csv"
-               f"{'' if not test else ' (test.csv)'}.")
+               f"({', '.join(short_of(r) for r in data.responses) or 'none'}) from "
+               f"{'test.csv' if test else 'table.csv'}.")
     table = Table(key, sheet, title, caption, cols, study=data.name)
     marks = RunMarks(table)
     for run in runs:
@@ -110,7 +110,7 @@ def grid_table(data: StudyData) -> tuple[Table | None, str]:
     speed_levels = sorted({v for _, v in cells})
     value_col = quantity_column(SHOCK)
     cols = [quantity_column(size)] + [Column(f"{v:.12g}", format(v, ".1f"), "", value_col.fmt,
-                                              value_col.excel_format) for v in speed_levels]
+                                              value_col.excel_format, level=v) for v in speed_levels]
     obstacle = "trench width" if data.study_type == "trench" else "wall height"
     table = Table(f"table-{number}", f"Table {number}",
                   f"Table {number}. Peak vertical driver-seat acceleration y5 [m/s²] crossing the "
@@ -195,7 +195,9 @@ def _by_model_table(data: StudyData, key: str, sheet: str, title: str, caption: 
             mark = "*" if entry.get("best_by_test") == model else ""
             row.append(cell(value, col, css=css, mark=mark))
         table.add_row(row)
-    table.footnotes += [("bold", "the surrogate selected by cross-validation (fit.json 'best')"),
+    criteria = sorted({str(e.get("criterion")) for e in fit.values() if isinstance(e, dict) and e.get("criterion")})
+    by = f" ({', '.join(criteria)})" if criteria else ""
+    table.footnotes += [("bold", f"the surrogate selected by cross-validation{by} (fit.json 'best')"),
                         ("*", "the lowest RMSE on the test points (fit.json 'best_by_test')"),
                         ("—", "not computed")]
     return table
@@ -277,7 +279,7 @@ def _ride_table(data: StudyData, t: dict) -> Table:
     cols += [quantity_column("ride_limited_speed_kmh", "Ride-limited speed"),
              text_column("ride_limited_status", "Ride-limited status", html=False),
              text_column("limiting_index", "Limiting index")]
-    limits = data.meta.get("thresholds") or {}
+    limits = ride_limits(data)
     stated = ", ".join(f"{short_of(n)} {limits[n]:g} {quantity_column(n).unit}" for n in indices if n in limits)
     table = Table("threshold-speeds", "Threshold speeds", f"Threshold speeds on the road, {data.name}",
                   "Per road roughness, the lowest speed at which each ride index reaches its limit "
@@ -294,11 +296,20 @@ def _ride_table(data: StudyData, t: dict) -> Table:
         for name in indices:
             entry = (r.get("limits") or {}).get(name) or {}
             cells += _speed_cells(entry, smin, cols[len(cells)], cols[len(cells) + 1])
-        ride = {"speed_kmh": r.get("ride_limited_speed_kmh"), "status": r.get("status") or _ride_status(r)}
+        ride = {"speed_kmh": r.get("ride_limited_speed_kmh"), "status": r.get("status") or _ride_status(r),
+                "speed_low_kmh": r.get("speed_low_kmh"), "speed_high_kmh": r.get("speed_high_kmh")}
         cells += _speed_cells(ride, smin, cols[-3], cols[-2])
         cells.append(cell(short_of(r["limiting_index"]) if r.get("limiting_index") else None, cols[-1]))
         table.add_row(cells)
     return table
+
+
+def ride_limits(data: StudyData) -> dict[str, float]:
+    """The limit of each index: study.json ``thresholds``, else the ``limit`` thresholds.json records."""
+    recorded = {name: entry["limit"] for r in (data.thresholds or {}).get("rows", []) if isinstance(r, dict)
+                for name, entry in (r.get("limits") or {}).items()
+                if isinstance(entry, dict) and isinstance(entry.get("limit"), (int, float))}
+    return {**recorded, **(data.meta.get("thresholds") or {})}
 
 
 def _ride_status(row: dict) -> str:

@@ -56,7 +56,8 @@ OUTCOME_NOTES = {"failed": "failed", "not_passed": "did not pass the obstacle"}
 
 @dataclass
 class Column:
-    """One column: ``key`` (CSV header), ``label`` and ``unit`` (printed header), formats."""
+    """One column: ``key`` (CSV header), ``label`` and ``unit`` (printed header), formats; in a
+    grid, ``level`` is the exact value of the second variable the column holds."""
 
     key: str
     label: str
@@ -64,6 +65,7 @@ class Column:
     fmt: str = GENERAL_FORMAT[0]
     excel_format: str = GENERAL_FORMAT[1]
     html: bool = True
+    level: float | None = None
 
     @property
     def header(self) -> str:
