@@ -32,6 +32,8 @@ def after_study(study_dir: str | Path, log=print) -> dict[str, Path]:
     meta = _read_meta(out)
     inputs = [v["name"] for v in meta["variables"]]
     written: dict[str, Path] = {}
+    if write_passability(out, meta):
+        written["passability"] = out / "passability.json"
     fits = fit_study(out, meta, inputs, log)
     if fits:
         written["fit"] = out / "fit.json"
@@ -43,6 +45,21 @@ def after_study(study_dir: str | Path, log=print) -> dict[str, Path]:
 
     written.update(build_report([out], out))
     return written
+
+
+def write_passability(out: Path, meta: dict) -> bool:
+    """``passability.json`` (Tables 7/8) from the study's vehicle, unless one is there already
+    (``run-study passability --verify --out`` writes one with simulated limits)."""
+    from study.config.loader import load_run_file, resolve_vehicle
+    from study.passability import passability
+
+    target = out / "passability.json"
+    base = meta.get("base_file")
+    if target.is_file() or not base or not Path(base).is_file():
+        return False
+    run_file, doc = load_run_file(base)
+    target.write_text(json.dumps(passability(resolve_vehicle(run_file, doc)), indent=1))
+    return True
 
 
 def fit_study(out: Path, meta: dict, inputs: list[str], log=print) -> dict:

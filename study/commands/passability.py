@@ -1,0 +1,92 @@
+"""``run-study passability VEHICLE [--verify] [--json]``: geometric trench and wall limits [m].
+
+Without ``--verify`` only the formulas (instant). With ``--verify`` each limit is bracketed by
+simulations of the full model at 6 km/h (bisection on trench width and on wall height down to
+``--tolerance-m``, 0.05 m by default): several minutes per simulation.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from study.config.loader import load_vehicle
+from study.errors import InputError, Problem
+
+VERIFY_SPEED_KMH = 6.0
+#: Crossing layout of the verification runs [m]: obstacle 12 m ahead, 22 m driven.
+OBSTACLE_AT_M, DRIVE_M, ROAD_M = 12.0, 22.0, 40.0
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("vehicle", metavar="VEHICLE", help="vehicle YAML file")
+    parser.add_argument("--verify", action="store_true",
+                        help="bracket both limits by simulation at 6 km/h (slow: minutes per run)")
+    parser.add_argument("--tolerance-m", type=float, default=0.05, help="bracket width of --verify [m]")
+    parser.add_argument("--friction", type=float, default=0.9, help="shoe/ground friction coefficient [-]")
+    parser.add_argument("--json", action="store_true", help="print the result as JSON")
+    parser.add_argument("--out", metavar="FILE", help="also write the JSON to FILE (e.g. STUDY_DIR/passability.json)")
+
+
+def run(args: argparse.Namespace) -> int:
+    from study.passability import passability
+
+    if args.tolerance_m <= 0:
+        raise InputError(Problem("--tolerance-m", 0, 0, "tolerance_m", f"must be positive (got {args.tolerance_m})"))
+    if args.friction <= 0:
+        raise InputError(Problem("--friction", 0, 0, "friction", f"must be positive (got {args.friction})"))
+    spec = load_vehicle(args.vehicle)
+    result = passability(spec, args.friction)
+    if args.verify:
+        result["trench"]["verification"], result["wall"]["verification"] = _verify(spec, result, args.tolerance_m)
+        for kind in ("trench", "wall"):
+            v = result[kind]["verification"]
+            result[kind]["simulated_limit_m"] = v["passed_m"] if v["status"] == "bracketed" else None
+    text = json.dumps(result, indent=1)
+    if args.out:
+        Path(args.out).write_text(text)
+    if args.json:
+        print(text)
+    else:
+        _print_table(result)
+    return 0
+
+
+def _verify(spec, result, tolerance_m):
+    from study.config.scenario import RunScenario
+    from study.passability import verify_limit
+    from study.simulate import simulate
+
+    def passes(terrain):
+        scenario = RunScenario(vehicle=spec, terrain=terrain, speed_kmh=VERIFY_SPEED_KMH, distance_m=DRIVE_M,
+                               name="passability")
+        outcome = simulate(scenario).outcome
+        return outcome == "completed"
+
+    static = result["trench"]["static_method_m"]
+    print(f"trench, static method {static:.2f} m: bracketing by simulation at {VERIFY_SPEED_KMH} km/h", file=sys.stderr)
+    trench = verify_limit(lambda w: passes({"type": "trench", "width_m": w, "position_m": OBSTACLE_AT_M,
+                                            "length_m": ROAD_M}),
+                          static - 0.3, static + 0.3, tolerance_m, log=lambda m: print(m, file=sys.stderr))
+    s1, s2 = result["wall"]["stage1_m"], result["wall"]["stage2_m"]
+    print(f"wall, stages {s1:.2f} / {s2:.2f} m: bracketing by simulation", file=sys.stderr)
+    wall = verify_limit(lambda h: passes({"type": "wall", "height_m": h, "position_m": OBSTACLE_AT_M,
+                                          "length_m": ROAD_M}),
+                        max(0.1, min(s1, s2) - 0.3), max(s1, s2) + 0.2, tolerance_m,
+                        log=lambda m: print(m, file=sys.stderr))
+    return trench, wall
+
+
+def _print_table(result: dict) -> None:
+    v = result["vehicle"]
+    print(f"vehicle {v['name']}: {v['total_mass_kg'] / 1000:.1f} t")
+    print(f"  CoM to sprocket axle {v['com_to_sprocket_m']:.3f} m, to idler axle {v['com_to_idler_m']:.3f} m, "
+          f"CoM height {v['com_height_m']:.3f} m, idler axle height {v['idler_axle_height_m']:.3f} m")
+    t, w = result["trench"], result["wall"]
+    print(f"trench: static method {t['static_method_m']:.2f} m, Kuhner stand-in {t['kuhner_m']:.2f} m"
+          + (f", simulated {t['simulated_limit_m']:.2f} m" if t["simulated_limit_m"] is not None else ""))
+    print(f"wall:   stage 1 {w['stage1_m']:.2f} m, stage 2 {w['stage2_m']:.2f} m"
+          + (f", simulated {w['simulated_limit_m']:.2f} m" if w["simulated_limit_m"] is not None else ""))
+    for name, text in result["formulas"].items():
+        print(f"  {name}: {text}")

@@ -1,0 +1,165 @@
+"""Geometric trench and wall passability of a vehicle (the paper's Tables 7 and 8), no Exudyn.
+
+Formulas (each a named entry of a registry, so a better-sourced one can replace it):
+
+- ``static_method`` [paper]: the widest trench is the smaller horizontal distance from the
+  vehicle's centre of mass to the sprocket axle and to the idler axle, B = min(l_s, l_i).
+- ``kuhner`` [derived stand-in]: Kuhner's empirical formula is cited by the paper (2.76 m for its
+  vehicle) but its form is lost. In its place the workbench uses the static method measured to the
+  track's outer ends instead of the axles, B = min(l_s + r_s, l_i + r_i) - r_w, with r_s, r_i the
+  pin-line radii at the sprocket and idler and r_w the road-wheel radius (the last wheel must still
+  roll onto the far edge). Labelled as a stand-in wherever it is shown.
+- ``wall_stage1`` [reconstructed]: the track's front run climbs the wall edge while the edge
+  touches the idler's wrap above the axle at an angle phi whose tangent is at most the friction
+  coefficient: H1 = h_i + R_i sin(atan(mu)), h_i the idler axle height, R_i the idler's outer
+  radius including the shoe (the paper: "about the idler axle height plus track slip", 0.9 m).
+- ``wall_stage2`` [reconstructed, standards.md 5]: at trim angle a, with the hull resting on the
+  wall edge, H2 = (l - (h_g + r) tan a) sin a + r (1 - cos a); l the horizontal distance CoM to
+  sprocket axle, h_g the CoM height above the sprocket axle, r the sprocket radius.
+
+The climbable wall is the smaller of the two stages' heights; simulations check both (see
+:func:`verify_limit`).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+from typing import Callable
+
+import numpy as np
+
+from study.config.vehicle import VehicleSpec
+from study.vehicle.geometry import ground_clearance_height, shoe_frames, side_geometry, vehicle_com_x
+
+#: Trim angle of the wall's second stage [deg] (the paper's 30 deg).
+WALL_TRIM_ANGLE_DEG = 30.0
+
+FORMULA_TEXT = {
+    "static_method": "B = min(l_s, l_i): CoM to sprocket axle, CoM to idler axle (horizontal) [paper]",
+    "kuhner": "B = min(l_s + r_s, l_i + r_i) - r_w (stand-in for Kuhner's lost empirical formula) [derived]",
+    "wall_stage1": "H1 = h_i + R_i sin(atan(mu)): idler axle height plus the climb the track's friction allows [reconstructed]",
+    "wall_stage2": "H2 = (l - (h_g + r) tan a) sin a + r (1 - cos a), a = 30 deg [reconstructed]",
+}
+
+
+@dataclass(frozen=True)
+class VehicleDimensions:
+    """The dimensions the formulas use, in the design static position on level ground [m]."""
+
+    com_to_sprocket_m: float
+    com_to_idler_m: float
+    com_height_m: float
+    idler_axle_height_m: float
+    sprocket_axle_height_m: float
+    sprocket_pitch_radius_m: float
+    idler_outer_radius_m: float
+    road_wheel_radius_m: float
+    track_pitch_m: float
+    ground_friction: float
+    total_mass_kg: float
+
+
+def vehicle_dimensions(spec: VehicleSpec, ground_friction: float = 0.9) -> VehicleDimensions:
+    """The formulas' inputs from a vehicle file (loop closed as the model builds it)."""
+    geo = side_geometry(spec)
+    xc = vehicle_com_x(spec, geo)
+    zc = _vehicle_com_z(spec, geo)
+    hull_height = ground_clearance_height(spec)  # hull-frame origin above the ground
+    t = spec.track
+    return VehicleDimensions(
+        com_to_sprocket_m=abs(xc - geo.sprocket[0]),
+        com_to_idler_m=abs(geo.idler_x - xc),
+        com_height_m=hull_height + zc,
+        idler_axle_height_m=hull_height + spec.idler.z_m,
+        sprocket_axle_height_m=hull_height + spec.sprocket.z_m,
+        sprocket_pitch_radius_m=spec.sprocket_pitch_radius_m,
+        idler_outer_radius_m=spec.idler.radius_m + 2.0 * t.pad_radius_m,
+        road_wheel_radius_m=spec.road_wheels.radius_m,
+        track_pitch_m=t.pitch_m,
+        ground_friction=ground_friction,
+        total_mass_kg=spec.total_mass_kg,
+    )
+
+
+def static_method_m(d: VehicleDimensions) -> float:
+    """Widest trench by the static method [m]."""
+    return min(d.com_to_sprocket_m, d.com_to_idler_m)
+
+
+def kuhner_m(d: VehicleDimensions) -> float:
+    """Widest trench by the derived stand-in for Kuhner's formula [m] (see the module docstring)."""
+    return min(d.com_to_sprocket_m + d.sprocket_pitch_radius_m,
+               d.com_to_idler_m + d.idler_outer_radius_m) - d.road_wheel_radius_m
+
+
+def wall_stage1_m(d: VehicleDimensions) -> float:
+    """Highest wall the track's front run can climb [m] (reconstructed)."""
+    return d.idler_axle_height_m + d.idler_outer_radius_m * math.sin(math.atan(d.ground_friction))
+
+
+def wall_stage2_m(d: VehicleDimensions, trim_angle_deg: float = WALL_TRIM_ANGLE_DEG) -> float:
+    """Highest wall of the second stage at the given trim angle [m] (reconstructed)."""
+    a = math.radians(trim_angle_deg)
+    r = d.sprocket_pitch_radius_m
+    h_g = d.com_height_m - d.sprocket_axle_height_m
+    return (d.com_to_sprocket_m - (h_g + r) * math.tan(a)) * math.sin(a) + r * (1.0 - math.cos(a))
+
+
+TRENCH_FORMULAS: dict[str, Callable[[VehicleDimensions], float]] = {
+    "static_method": static_method_m, "kuhner": kuhner_m}
+WALL_FORMULAS: dict[str, Callable[[VehicleDimensions], float]] = {
+    "wall_stage1": wall_stage1_m, "wall_stage2": wall_stage2_m}
+
+
+def passability(spec: VehicleSpec, ground_friction: float = 0.9) -> dict:
+    """Tables 7/8 as data: the vehicle's dimensions, every formula's value, the formulas' texts."""
+    d = vehicle_dimensions(spec, ground_friction)
+    trench = {f"{name}_m": f(d) for name, f in TRENCH_FORMULAS.items()}
+    wall = {"stage1_m": wall_stage1_m(d), "stage2_m": wall_stage2_m(d)}
+    return {"vehicle": {"name": spec.name, **asdict(d)},
+            "trench": {**trench, "simulated_limit_m": None},
+            "wall": {**wall, "simulated_limit_m": None},
+            "formulas": dict(FORMULA_TEXT)}
+
+
+def verify_limit(passes: Callable[[float], bool], low_m: float, high_m: float, tolerance_m: float = 0.05,
+                 log=print) -> dict:
+    """Bracket the largest passable obstacle size by bisection on simulations.
+
+    ``passes(size_m)`` runs one crossing and says whether it completed. ``low_m`` must pass and
+    ``high_m`` must fail (both are simulated first, so a wrong bracket is reported, not assumed).
+    Returns ``{"passed_m", "failed_m", "runs": [(size, passed)], "status"}``: the limit lies
+    between passed_m and failed_m, which differ by at most ``tolerance_m``.
+    """
+    runs = []
+
+    def run(size):
+        ok = bool(passes(size))
+        runs.append((round(size, 6), ok))
+        log(f"  {size:.3f} m: {'passes' if ok else 'does not pass'}")
+        return ok
+
+    if not run(low_m):
+        return {"passed_m": None, "failed_m": low_m, "runs": runs, "status": "lower bracket does not pass"}
+    if run(high_m):
+        return {"passed_m": high_m, "failed_m": None, "runs": runs, "status": "upper bracket passes"}
+    lo, hi = low_m, high_m
+    while hi - lo > tolerance_m:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if run(mid) else (lo, mid)
+    return {"passed_m": lo, "failed_m": hi, "runs": runs, "status": "bracketed"}
+
+
+def _vehicle_com_z(spec: VehicleSpec, geo) -> float:
+    """Height of the whole vehicle's CoM in the hull frame, design position [m]."""
+    rw, s = spec.road_wheels, spec.suspension
+    centres, _ = shoe_frames(geo.pins)
+    parts = ([(spec.hull.mass_kg / 2.0, 0.0)]
+             + [(rw.mass_kg, z) for z in geo.wheels[:, 1]]
+             + [(s.arm_mass_kg, 0.5 * (zw + zp)) for zw, zp in zip(geo.wheels[:, 1], geo.pivots[:, 1])]
+             + [(spec.sprocket.mass_kg, geo.sprocket[1]), (spec.idler.mass_kg, spec.idler.z_m)]
+             + [(spec.support_rollers.mass_kg, z) for z in geo.rollers[:, 1]]
+             + [(spec.track.mass_kg, z) for z in centres[:, 1]])
+    m = np.array([p[0] for p in parts])
+    z = np.array([p[1] for p in parts])
+    return float(np.sum(m * z) / np.sum(m))
