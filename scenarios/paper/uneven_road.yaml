@@ -25,3 +25,5 @@ test_points:
   seed: 2
 responses: [y1_driver_av_mps2, y2_driver_awz_mps2, y3_travel_rms_m, y4_gunner_av_mps2]
 surrogates: [prsm, kriging, rbfnn]
+report:
+  evaluation_start_s: 1.0

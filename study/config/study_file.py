@@ -87,20 +87,12 @@ class StudyFile(StrictModel):
         default_factory=lambda: list(SURROGATE_NAMES), description="Surrogates to fit.")
     report: ReportOptions = Field(default_factory=ReportOptions)
 
-    @field_validator("responses")
+    @field_validator("responses", "thresholds")
     @classmethod
-    def _known_responses(cls, v):
+    def _known_responses(cls, v, info):
         for r in v:
             if r not in RESPONSE_NAMES:
-                raise ValueError(f"unknown response {r!r}; known: {', '.join(RESPONSE_NAMES)}")
-        return v
-
-    @field_validator("thresholds")
-    @classmethod
-    def _known_thresholds(cls, v):
-        for r in v:
-            if r not in RESPONSE_NAMES:
-                raise ValueError(f"unknown response {r!r} in thresholds; known: {', '.join(RESPONSE_NAMES)}")
+                raise ValueError(f"unknown response {r!r} in {info.field_name}; known: {', '.join(RESPONSE_NAMES)}")
         return v
 
     @model_validator(mode="after")
