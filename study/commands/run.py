@@ -14,7 +14,6 @@ runs included, listed in the summary), 1 runtime failure, 2 bad input, 130 inter
 from __future__ import annotations
 
 import argparse
-import importlib
 import signal
 import sys
 import traceback
@@ -67,17 +66,9 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _after_study(study_dir: Path) -> int:
-    """Call ``study.pipeline.after_study(study_dir)`` when it exists (fitting and report)."""
-    try:
-        pipeline = importlib.import_module("study.pipeline")
-    except ModuleNotFoundError as exc:
-        if exc.name != "study.pipeline":
-            raise
-        pipeline = None
-    after_study = getattr(pipeline, "after_study", None)
-    if after_study is None:
-        print("no fitting or report step is installed yet (study.pipeline.after_study); tables only")
-        return EXIT_OK
+    """Fit the surrogates, find the threshold speeds and build the report (study.pipeline)."""
+    from study.pipeline import after_study
+
     try:
         after_study(study_dir)
     except InputError:
