@@ -8,9 +8,20 @@ cover the driving phase only: ``time_s`` starts at 0 when driving starts (``sett
 summary). Failures end the run early with the timeseries truncated there: ``failed`` for
 divergence, a solver error or pad penetration beyond the limit (the model is no longer valid);
 ``not_passed`` for stuck (hung on an obstacle, no traction) or tipped.
+
+Channel conventions: ``x_m`` hull CoM distance driven since the start of driving; ``speed_mps``
+hull CoM velocity along the hull x axis; seat and CoM accelerations are kinematic (gravity
+excluded), seats in the hull frame, ``hull_az_mps2`` world vertical; ``pitch_rad`` positive nose
+down, ``roll_rad`` positive right side down (ISO 8855); ``travel_wheel1_m`` height of the left
+front road-wheel axle in the hull frame minus its design static value (positive: wheel towards
+the hull); ``load_wheel*`` vertical contact force the track exerts on the wheel (upward
+positive); ``sprocket_torque_*`` applied drive torque (positive drives forward);
+``hull_lateral_m`` CoM drift to the left of the start line; ``track_slip`` = 1 - v / (omega_s r_p),
+omega_s the sprocket speed relative to the hull (0 below 0.1 m/s chain speed).
 """
 from __future__ import annotations
 
+import logging
 import math
 import time
 
@@ -18,6 +29,8 @@ import numpy as np
 
 from study import MODEL_VERSION
 from study.results import RunResult
+
+_LOG = logging.getLogger(__name__)
 
 CHANNELS = (
     ["time_s", "x_m", "speed_mps", "driver_ax_mps2", "driver_ay_mps2", "driver_az_mps2",
@@ -39,7 +52,7 @@ def simulate(scenario, progress: bool = False, log=None) -> RunResult:
     """Simulate one :class:`~study.config.scenario.RunScenario`; never raises.
 
     ``progress``: show a tqdm bar over simulated time; ``log``: a ``logging.Logger`` or a callable
-    taking one message string, or None.
+    taking one message string; None logs to the ``study.simulate`` logger.
     """
     wall0 = time.perf_counter()
     run = _Run(scenario, progress, log)
@@ -51,7 +64,9 @@ def simulate(scenario, progress: bool = False, log=None) -> RunResult:
         run.outcome, run.reason = "failed", f"{type(exc).__name__}: {exc} (t = {run.t_drive:.3f} s)"
     finally:
         run.close()
-    return run.result(time.perf_counter() - wall0)
+    result = run.result(time.perf_counter() - wall0)
+    run.say(f"{result.outcome} {result.reason}".rstrip() + f" after {result.summary['wall_time_s']:.1f} wall s")
+    return result
 
 
 class _Run:
@@ -68,9 +83,8 @@ class _Run:
         self.stats = {"max_penetration_m": 0.0, "max_shoe_lateral_offset_m": 0.0, "simulated_time_s": 0.0}
 
     def say(self, msg: str) -> None:
-        if self.log is None:
-            return
-        (self.log.info if hasattr(self.log, "info") else self.log)(msg)
+        log = self.log if self.log is not None else _LOG
+        (log.info if hasattr(log, "info") else log)(msg)
 
     # -- set-up -------------------------------------------------------------------------------------------
     def execute(self) -> None:
@@ -101,7 +115,7 @@ class _Run:
 
         h = sol.step_size_s
         self.h = h
-        self.sample_every = max(1, int(round(1.0 / (sc.sample_rate_hz * h))))
+        self.sample_every = max(1, int(math.floor(1.0 / (sc.sample_rate_hz * h) + 1e-9)))  # never below the asked rate
         self.check_every = max(1, int(round(sol.check_interval_s / h)))
         if self.progress:
             from tqdm import tqdm
@@ -112,6 +126,8 @@ class _Run:
         self._solve(0.0, sc.settle_s)
         from study.vehicle.probe import impose_forward_speed
         self.static = self.probe.static_state()
+        self.say(f"settled at t = {sc.settle_s:g} s: wheel loads / weight {self.static['wheel_load_sum_over_weight']:.4f}, "
+                 f"ground reaction / weight {self.static['ground_reaction_over_weight']:.4f}")
         pos, _, rot, _ = self.probe.hull()
         self.x0, self.y0 = float(pos[0]), float(pos[1])
         self.yaw0 = self.probe.angles(rot)[2]
@@ -138,11 +154,7 @@ class _Run:
         s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
         s.solution.file.write = False
         s.parallel.numberOfThreads = sol.threads
-        if sol.integrator == "dopri5":
-            s.timeIntegration.automaticStepSize = True
-            s.timeIntegration.initialStepSize = self.h
-        solver = {"rk44": exu.DynamicSolverType.RK44, "rk33": exu.DynamicSolverType.RK33,
-                  "dopri5": exu.DynamicSolverType.DOPRI5}[sol.integrator]
+        solver = {"rk44": exu.DynamicSolverType.RK44, "rk33": exu.DynamicSolverType.RK33}[sol.integrator]
         self.t_start, self.step = t_start, 0
         self.stop: _Stop | None = None
         self.model.mbs.SetPreStepUserFunction(self._pre_step)
@@ -151,6 +163,7 @@ class _Run:
             raise self.stop
         if not ok:
             raise _Stop("failed", f"solver did not finish ({self.phase}, t = {self.t_drive:.3f} s)")
+        self.stats["simulated_time_s"] = t_start + n * self.h
 
     # -- every step ---------------------------------------------------------------------------------------
     def _pre_step(self, mbs, t: float) -> bool:
@@ -163,7 +176,7 @@ class _Run:
 
     def _control(self, mbs, t: float) -> None:
         p = self.probe
-        ts = float(mbs.systemData.GetTime())
+        ts = float(t) - self.h  # t is the end of the coming step; the state is at its start
         self.t_drive = ts - self.sc.settle_s
         self.stats["simulated_time_s"] = ts
         pos, vel, rot, om = p.hull()
@@ -193,7 +206,9 @@ class _Run:
         shoes = self.probe.shoe_positions()  # (2, N, 3)
         if not np.all(np.isfinite(shoes)):
             raise _Stop("failed", f"divergence: non-finite shoe state at t = {self.t_drive:.3f} s ({self.phase})")
-        ground = self.terrain.height(shoes[..., 0], shoes[..., 1])
+        # lowest ground within two pad radii ahead/behind: a pad pressed on a wall edge is not "in" the wall
+        dx = 2.0 * self.probe.pad_radius
+        ground = np.minimum.reduce([self.terrain.height(shoes[..., 0] + d, shoes[..., 1]) for d in (-dx, 0.0, dx)])
         depth = float(np.max(ground + self.probe.pad_radius - shoes[..., 2]))
         self.stats["max_penetration_m"] = max(self.stats["max_penetration_m"], depth)
         if depth > sol.penetration_limit_m:
@@ -247,6 +262,7 @@ class _Run:
             "simulated_time_s": sim, "driving_time_s": max(sim - float(self.sc.settle_s), 0.0),
             "wall_time_s": wall, "real_time_factor": sim / wall if wall > 0 else None,
             "solver": sol.model_dump(), "speed_target_mps": self.sc.speed_kmh / 3.6,
+            "sample_rate_hz": 1.0 / (self.sample_every * sol.step_size_s) if hasattr(self, "sample_every") else None,
             "max_penetration_m": self.stats["max_penetration_m"],
             "max_shoe_lateral_offset_m": self.stats["max_shoe_lateral_offset_m"],
         }

@@ -60,7 +60,7 @@ support_rollers:
   disc_width_m: 0.14             # [assumed]
   gap_m: 0.08                    # [assumed]
   x_m: [1.5, 0.1, -1.3]          # [assumed]
-  z_m: -0.17                     # [assumed]
+  z_m: -0.26                     # [assumed] just under the sagging top run (lower rollers: less track excitation)
 track:
   shoes: 98                      # [derived] 231 bodies in total as in the paper
   pitch_m: 0.1335                # [assumed]
@@ -75,7 +75,7 @@ track:
   pin_lateral_m: 0.24            # [assumed] outside the wheel discs (0.04..0.18 m)
   lane_lateral_m: 0.11           # [derived] gap/2 + disc width/2
   gauge_m: 2.8                   # [assumed] track centreline distance
-  pin_stiffness_npm: 3.0e7       # [assumed] stiff bushing (explicit step limit, see study/vehicle/stability.py)
+  pin_stiffness_npm: 1.0e7       # [assumed] rubber-bushed pin (explicit step limit: study/vehicle/stability.py)
   pin_damping_nspm: 2000.0       # [assumed]
   pin_tilt_stiffness_nmprad: 2.0e5  # [assumed]
   pin_tilt_damping_nmsprad: 50.0 # [assumed]
@@ -96,15 +96,16 @@ drive:
   torque_filter_s: 0.02          # [assumed]
   bearing_damping_nmsprad: 20.0  # [assumed]
 contact:
-  wheel_stiffness_npm: 1.0e7     # [assumed] linear penalty (GeneralContact has no Hertz exponent)
-  wheel_damping_nspm: 3000.0     # [assumed]
+  wheel_stiffness_npm: 3.0e6     # [assumed] rubber tyre per pad contact; linear penalty (GeneralContact has no Hertz exponent)
+  wheel_damping_nspm: 1500.0     # [assumed]
   ground_stiffness_npm: 2.0e7    # [assumed] above the wheel value (shared pad spheres)
   ground_damping_nspm: 3000.0    # [assumed]
-  tooth_stiffness_npm: 2.0e7     # [assumed]
-  tooth_damping_nspm: 2000.0     # [assumed]
+  tooth_stiffness_npm: 5.0e6     # [assumed]
+  tooth_damping_nspm: 500.0      # [assumed]
   hull_stiffness_npm: 5.0e7      # [assumed]
   hull_damping_nspm: 2.0e4       # [assumed]
   wheel_friction: 0.3            # [assumed] keeps shoes centred (feasibility notes)
+  horn_friction: 0.3             # [assumed]
   hull_friction: 0.5             # [assumed]
   ground_friction_decay_spm: 0.0 # [paper] law mu(v) = mu_s exp(-c v) named; c lost; not applied (regularised Coulomb)
 seats:

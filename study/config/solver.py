@@ -11,9 +11,12 @@ from study.config.base import StrictModel
 class SolverSettings(StrictModel):
     """Integrator and contact settings; the defaults are the tested, stable configuration."""
 
-    integrator: Literal["rk44", "rk33", "dopri5"] = Field(
-        "rk44", description="Explicit time integrator (Lie-group rigid bodies): 'rk44' (tested), 'rk33', 'dopri5' (adaptive).")
-    step_size_s: float = Field(5e-4, gt=0, le=2e-3, description="Time step (initial step for dopri5) [s].")
+    integrator: Literal["rk44", "rk33"] = Field(
+        "rk44", description="Fixed-step explicit integrator (Lie-group rigid bodies): 'rk44' (tested) or 'rk33' "
+        "(cheaper per step, smaller stability limit: use a smaller step).")
+    step_size_s: float = Field(
+        5e-4, gt=0, le=2e-3,
+        description="Time step [s]; signals are sampled every floor(1 / (rate h)) steps.")
     threads: int = Field(1, ge=1, le=16, description="Solver threads (Exudyn task manager) [-].")
     contact_cell_size_m: float = Field(0.5, gt=0, description="Edge length of the contact search tree cells [m].")
     friction_regularisation_mps: float = Field(

@@ -181,7 +181,8 @@ class Contact(StrictModel):
     tooth_damping_nspm: float = Field(..., ge=0, description="Damping of one pin/tooth contact [N s/m].")
     hull_stiffness_npm: float = Field(..., gt=0, description="Stiffness of one hull/ground contact sphere [N/m].")
     hull_damping_nspm: float = Field(..., ge=0, description="Damping of one hull/ground contact sphere [N s/m].")
-    wheel_friction: float = Field(0.3, ge=0, description="Shoe/wheel (and horn/wheel) Coulomb coefficient [-].")
+    wheel_friction: float = Field(0.3, ge=0, description="Shoe pad/wheel rim Coulomb coefficient [-].")
+    horn_friction: float = Field(0.3, ge=0, description="Guide horn/wheel disc face Coulomb coefficient [-].")
     hull_friction: float = Field(0.5, ge=0, description="Hull/ground Coulomb coefficient [-].")
     ground_friction_decay_spm: float = Field(
         0.0, ge=0, description="Paper's slip law mu(v) = mu_s exp(-c v): constant c [s/m]; not applied by GeneralContact "

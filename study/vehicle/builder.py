@@ -132,7 +132,7 @@ class _Builder:
             f[a, b] = f[b, a] = mu
 
         pair(PAD, RIM, c.wheel_friction)
-        pair(HORN, RIM, c.wheel_friction)
+        pair(HORN, RIM, c.horn_friction)
         for g, mu in enumerate(self.ground_mu):
             for m in (PAD, HORN, PIN):
                 pair(m, GROUND0 + g, mu)

@@ -83,8 +83,7 @@ def _circles(spec: VehicleSpec, idler_x: float) -> list[Circle]:
 
 def belt_path(circles: list[Circle], points_per_circle: int = 1440) -> np.ndarray:
     """Closed convex polyline (M, 2) around the circles, counter-clockwise in (x, z), starting at
-    the lowest point under the first road wheel... exactly: at the vertex with the smallest z
-    (ties: largest x) [m]."""
+    the vertex with the smallest z (ties: the largest x, i.e. under the front road wheel) [m]."""
     phi = np.linspace(0.0, 2.0 * np.pi, points_per_circle, endpoint=False)
     pts = np.concatenate([np.column_stack([c.x + c.r * np.cos(phi), c.z + c.r * np.sin(phi)]) for c in circles])
     hull = ConvexHull(pts)

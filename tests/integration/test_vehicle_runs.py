@@ -61,3 +61,16 @@ def test_divergence_is_a_failed_run_not_an_exception():
     assert r.outcome == "failed"
     assert r.reason
     assert all(np.all(np.isfinite(v)) for v in r.timeseries.values())
+
+
+@pytest.mark.slow
+def test_flat_30kmh_10s():
+    """The issue's flat-ground check (about 6 wall minutes)."""
+    r = simulate(scenario(speed_kmh=30.0, duration_s=10.0, settle_s=1.0, terrain={"type": "flat", "length_m": 120.0}))
+    assert r.outcome == "completed", r.reason
+    ts = r.timeseries
+    after = ts["time_s"] >= 1.0
+    assert np.mean(ts["speed_mps"][after]) == pytest.approx(30 / 3.6, rel=0.03)
+    assert abs(np.mean(ts["track_slip"][after])) < 0.05
+    assert np.max(np.abs(ts["hull_lateral_m"])) < 0.2
+    assert r.summary["max_shoe_lateral_offset_m"] < 0.02

@@ -1,5 +1,4 @@
 """Belt path, loop closure, meshes and drive controller (pure numpy, no Exudyn)."""
-import math
 from pathlib import Path
 
 import numpy as np
