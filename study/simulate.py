@@ -154,7 +154,12 @@ class _Run:
         s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
         s.solution.file.write = False
         s.parallel.numberOfThreads = sol.threads
-        solver = {"rk44": exu.DynamicSolverType.RK44, "rk33": exu.DynamicSolverType.RK33}[sol.integrator]
+        solver = {"velocity_verlet": exu.DynamicSolverType.VelocityVerlet, "rk44": exu.DynamicSolverType.RK44,
+                  "rk33": exu.DynamicSolverType.RK33}[sol.integrator]
+        # end-of-step accelerations cost one more force evaluation per step; they are read only where a
+        # sample is taken and at the end of the phase, so _control switches them on for those steps only
+        s.timeIntegration.explicit.computeEndOfStepAccelerations = n == 1
+        self.settings, self.n_steps = s, n
         self.t_start, self.step = t_start, 0
         self.stop: _Stop | None = None
         self.model.mbs.SetPreStepUserFunction(self._pre_step)
@@ -193,6 +198,9 @@ class _Run:
             mbs.SetLoadParameter(side.sprocket_load, "loadVector", [0.0, tq, 0.0])
             mbs.SetLoadParameter(side.hull_load, "loadVector", [0.0, -tq, 0.0])
         self.step += 1
+        # the step about to be computed ends at the state the next call samples (or the phase's last state)
+        self.settings.timeIntegration.explicit.computeEndOfStepAccelerations = (
+            (driving and self.step % self.sample_every == 0) or self.step >= self.n_steps)
         if self.step % self.check_every == 0:
             self._check(ts, pos, rot, roll, pitch, speed)
         if driving and (self.step - 1) % self.sample_every == 0:

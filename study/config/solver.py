@@ -11,14 +11,18 @@ from study.config.base import StrictModel
 class SolverSettings(StrictModel):
     """Integrator and contact settings; the defaults are the tested, stable configuration."""
 
-    integrator: Literal["rk44", "rk33"] = Field(
-        "rk44", description="Fixed-step explicit integrator (Lie-group rigid bodies): 'rk44' (tested) or 'rk33' "
-        "(cheaper per step, smaller stability limit: use a smaller step).")
+    integrator: Literal["velocity_verlet", "rk44", "rk33"] = Field(
+        "velocity_verlet",
+        description="Fixed-step explicit integrator (Lie-group rigid bodies): 'velocity_verlet' (default: one force "
+        "evaluation per step, stable for h omega_max < 2; use h = 1/3000 s), 'rk44' (four evaluations, "
+        "h omega_max < 2.8; use h = 5e-4 s) or 'rk33' (smaller stability limit: use a smaller step).")
     step_size_s: float = Field(
-        5e-4, gt=0, le=2e-3,
-        description="Time step [s]; signals are sampled every floor(1 / (rate h)) steps.")
+        1.0 / 3000.0, gt=0, le=2e-3,
+        description="Time step [s]; signals are sampled every floor(1 / (rate h)) steps, so choose h with "
+        "1 / (sample_rate_hz h) a whole number (1/3000 s: 500 Hz is every 6th step).")
     threads: int = Field(1, ge=1, le=16, description="Solver threads (Exudyn task manager) [-].")
-    contact_cell_size_m: float = Field(0.5, gt=0, description="Edge length of the contact search tree cells [m].")
+    contact_cell_size_m: float = Field(
+        0.3, gt=0, description="Edge length of the contact search tree cells [m] (0.25-0.35 m measured fastest).")
     friction_regularisation_mps: float = Field(
         0.1, gt=0, description="Velocity below which Coulomb friction is linearly regularised [m/s].")
     penetration_limit_m: float = Field(

@@ -240,13 +240,13 @@ class _Builder:
         damp = sp.drive.bearing_damping_nmsprad
 
         rp = sp.sprocket_pitch_radius_m
-        sprocket = self.body(sp.sprocket.mass_kg, _disc_inertia(sp.sprocket.mass_kg, rp), world(*geo.sprocket))
+        sprocket = self.body(sp.sprocket.mass_kg, _disc_inertia(sp.sprocket.mass_kg, rp, _dual_width(sp.idler)), world(*geo.sprocket))
         self.bearing(hull, sprocket, sprocket.position, damp)
         self.rim(sprocket, _Hub(geo.hub_radius, sp.idler.disc_width_m, sp.idler.gap_m), RIM_SEGMENTS["hub"])
         self._teeth(sprocket)
 
         idl = sp.idler
-        idler = self.body(idl.mass_kg, _disc_inertia(idl.mass_kg, idl.radius_m), world(geo.idler_x, idl.z_m))
+        idler = self.body(idl.mass_kg, _disc_inertia(idl.mass_kg, idl.radius_m, _dual_width(idl)), world(geo.idler_x, idl.z_m))
         bu = sp.bushings
         kt, dt, kr, dr = (bu.translational_stiffness_npm, bu.translational_damping_nspm,
                           bu.tilt_stiffness_nmprad, bu.tilt_damping_nmsprad)
@@ -266,7 +266,7 @@ class _Builder:
         a0 = math.radians(su.static_arm_angle_deg)
         beta = math.asin(math.sin(a0) - su.design_travel_m / su.arm_length_m)  # arm angle below horizontal at the stop
         for i, ((xw, zw), (xp, zp)) in enumerate(zip(geo.wheels, geo.pivots)):
-            wheel = self.body(rw.mass_kg, _disc_inertia(rw.mass_kg, rw.radius_m), world(xw, zw))
+            wheel = self.body(rw.mass_kg, _disc_inertia(rw.mass_kg, rw.radius_m, _dual_width(rw)), world(xw, zw))
             arm_pos = world(0.5 * (xw + xp), 0.5 * (zw + zp), 0.5 * y_arm)
             arm = self.body(su.arm_mass_kg, _crank_inertia(su.arm_mass_kg, su.arm_length_m, abs(y_arm)), arm_pos)
             self.bearing(arm, wheel, wheel.position, damp)
@@ -288,7 +288,7 @@ class _Builder:
         ro = sp.support_rollers
         rollers = []
         for xr, zr in geo.rollers:
-            roller = self.body(ro.mass_kg, _disc_inertia(ro.mass_kg, ro.radius_m), world(xr, zr))
+            roller = self.body(ro.mass_kg, _disc_inertia(ro.mass_kg, ro.radius_m, _dual_width(ro)), world(xr, zr))
             self.bearing(hull, roller, roller.position, damp)
             self.rim(roller, ro, RIM_SEGMENTS["roller"])
             rollers.append(roller)
@@ -345,8 +345,17 @@ class _Hub:
     gap_m: float
 
 
-def _disc_inertia(m: float, r: float) -> tuple[float, float, float]:
-    return (0.25 * m * r * r, 0.5 * m * r * r, 0.25 * m * r * r)
+def _dual_width(wheel) -> float:
+    """Overall axial width of a dual wheel (two discs and the horn gap between them) [m]."""
+    return 2.0 * wheel.disc_width_m + wheel.gap_m
+
+
+def _disc_inertia(m: float, r: float, width: float = 0.0) -> tuple[float, float, float]:
+    """Solid cylinder of radius ``r`` and axial ``width`` about its axle (local y): polar m r^2 / 2,
+    tilt m (3 r^2 + w^2) / 12. The width matters: a thin-disc tilt inertia (m r^2 / 4) makes the
+    light support rollers' tilt bushing the stiffest element of the model (explicit step limit)."""
+    tilt = m * (3.0 * r * r + width * width) / 12.0
+    return (tilt, 0.5 * m * r * r, tilt)
 
 
 def _crank_inertia(m: float, length: float, offset: float) -> tuple[float, float, float]:

@@ -80,4 +80,4 @@ def test_unknown_key_rejected(spec):
 
 def test_solver_defaults():
     s = SolverSettings()
-    assert s.integrator == "rk44" and s.step_size_s == 5e-4 and s.threads == 1
+    assert s.integrator == "velocity_verlet" and abs(s.step_size_s - 1 / 3000) < 1e-12 and s.threads == 1
