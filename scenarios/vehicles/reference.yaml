@@ -14,6 +14,7 @@ hull:
   width_m: 2.0                   # [assumed] belly width between the tracks' inner edges
   belly_z_m: -0.58               # [derived] 0.46 m ground clearance at the design CoM height 1.04 m
   nose_top_z_m: 0.25             # [assumed] upper edge of the front plate
+  glacis_bottom_x_m: 2.3         # [assumed] lower glacis rises from here (behind the idler axle) to the nose top
   contact_sphere_radius_m: 0.1   # [assumed]
   contact_sphere_spacing_m: 0.5  # [assumed]
 suspension:

@@ -27,6 +27,9 @@ class Hull(StrictModel):
     width_m: float = Field(..., gt=0, description="Hull width between the tracks' inner edges [m].")
     belly_z_m: float = Field(..., description="Height of the hull bottom plate in the hull frame [m].")
     nose_top_z_m: float = Field(..., description="Height of the top of the nose (front plate) in the hull frame [m].")
+    glacis_bottom_x_m: float = Field(
+        ..., description="Where the belly ends and the sloped lower front plate (glacis) rises to the nose top at the "
+        "hull front, x in the hull frame [m]. Behind the idler, so the track, not the hull, meets a wall first.")
     contact_sphere_radius_m: float = Field(0.1, gt=0, description="Radius of the hull/ground contact spheres [m].")
     contact_sphere_spacing_m: float = Field(0.5, gt=0, description="Spacing of the hull/ground contact spheres [m].")
 

@@ -221,15 +221,18 @@ class _Builder:
         k, d = self.k_sphere(c.hull_stiffness_npm), max(c.hull_damping_nspm - c.ground_damping_nspm, 0.0)
         half = 0.5 * h.width_m - r
         ys = np.linspace(-half, half, max(2, int(round(2 * half / h.contact_sphere_spacing_m)) + 1))
-        xs = np.linspace(-0.5 * h.length_m + r, 0.5 * h.length_m - r,
-                         max(2, int(round((h.length_m - 2 * r) / h.contact_sphere_spacing_m)) + 1))
+        x_rear, x_glacis = -0.5 * h.length_m + r, h.glacis_bottom_x_m
+        xs = np.linspace(x_rear, x_glacis, max(2, int(round((x_glacis - x_rear) / h.contact_sphere_spacing_m)) + 1))
         for x in xs:
             for y in ys:
                 self.sphere(hull, [x, y, h.belly_z_m + r], r, k, d, HULL)
-        zs = np.arange(h.belly_z_m + 3 * r, h.nose_top_z_m + 1e-9, h.contact_sphere_spacing_m)
-        for z in zs:
+        # lower glacis: a straight sloped row from the belly's front edge up to the nose top at the hull front
+        start = np.array([x_glacis, h.belly_z_m + r])
+        end = np.array([0.5 * h.length_m - r, h.nose_top_z_m])
+        count = max(2, int(round(np.linalg.norm(end - start) / h.contact_sphere_spacing_m)) + 1)
+        for x, z in np.linspace(start, end, count)[1:]:
             for y in ys:
-                self.sphere(hull, [0.5 * h.length_m - r, y, z], r, k, d, HULL)
+                self.sphere(hull, [x, y, z], r, k, d, HULL)
         return hull
 
     def side(self, hull: Body, sign: float) -> Side:

@@ -1,26 +1,13 @@
 """Belt path, loop closure, meshes and drive controller (pure numpy, no Exudyn)."""
-from pathlib import Path
 
 import numpy as np
 import pytest
-from ruamel.yaml import YAML
 
-from study.config.vehicle import VehicleSpec
 from study.vehicle import geometry
 from study.vehicle.drive import SpeedController
 from study.vehicle.meshes import dual_wheel_mesh, flat_ground_mesh
 
-REFERENCE = Path(__file__).resolve().parents[2] / "scenarios" / "vehicles" / "reference.yaml"
-
-
-@pytest.fixture(scope="module")
-def spec() -> VehicleSpec:
-    return VehicleSpec.model_validate(YAML(typ="safe").load(REFERENCE.read_text()))
-
-
-@pytest.fixture(scope="module")
-def geo(spec):
-    return geometry.side_geometry(spec)
+# fixtures `spec` (the reference vehicle) and `geo` (its side geometry): tests/unit/conftest.py
 
 
 def test_loop_closes_with_exact_pitch(spec, geo):

@@ -4,7 +4,6 @@ import re
 from pathlib import Path
 
 import pytest
-from ruamel.yaml import YAML
 
 from study.config.solver import SolverSettings
 from study.config.vehicle import VehicleSpec
@@ -13,14 +12,7 @@ from study.vehicle import geometry
 REFERENCE = Path(__file__).resolve().parents[2] / "scenarios" / "vehicles" / "reference.yaml"
 
 
-@pytest.fixture(scope="module")
-def spec() -> VehicleSpec:
-    return VehicleSpec.model_validate(YAML(typ="safe").load(REFERENCE.read_text()))
-
-
-@pytest.fixture(scope="module")
-def geo(spec):
-    return geometry.side_geometry(spec)
+# fixtures `spec` (the reference vehicle) and `geo` (its side geometry): tests/unit/conftest.py
 
 
 def test_schema_comment_first_line():
