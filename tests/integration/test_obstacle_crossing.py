@@ -1,7 +1,7 @@
 """Obstacle crossings of the full model at 6 km/h (slow: about 100 s wall each; `pytest -m slow`).
 
 The paper (section 5): a 2.70 m trench passes, 2.75 m fails; a 0.9 m wall passes, 1.0 m fails.
-Measured with this model: the wall cases match; the trench limit lies between 2.80 and 3.00 m.
+Measured with this model: the wall cases match; the trench limit lies between 2.90 and 3.00 m.
 Beyond the limit the run must come back as ``not_passed`` with a reason, not as an error.
 """
 from __future__ import annotations
