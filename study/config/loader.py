@@ -37,21 +37,29 @@ class SourceDoc:
     def data(self) -> Any:
         return _plain(self.node)
 
-    def locate(self, loc: Iterable[Any]) -> tuple[int, int]:
-        """1-based (line, col) of the deepest part of ``loc`` present in the file ((1, 1) if none).
+    def walk(self, loc: Iterable[Any]) -> tuple[tuple[int, int], list[Any]]:
+        """Follow ``loc`` down the file: the 1-based (line, col) of its deepest part present in the
+        file ((1, 1) if none) and the parts that name real keys or indices.
 
         Elements of ``loc`` that are not keys of the file (pydantic's union tags such as
-        ``'trench'`` in ``('terrain', 'trench', 'width_m')``) are skipped.
+        ``'trench'`` in ``('terrain', 'trench', 'width_m')``) are skipped; a final element that is
+        not in the file (a missing or unknown key) is still part of the field path.
         """
-        node, pos = self.node, (0, 0)
-        for part in loc:
+        loc = list(loc)
+        node, pos, keys = self.node, (0, 0), []
+        for i, part in enumerate(loc):
             if isinstance(node, CommentedMap) and part in node:
-                pos = node.lc.key(part)
-                node = node[part]
+                pos, node = node.lc.key(part), node[part]
             elif isinstance(node, CommentedSeq) and isinstance(part, int) and 0 <= part < len(node):
-                pos = node.lc.item(part)
-                node = node[part]
-        return pos[0] + 1, pos[1] + 1
+                pos, node = node.lc.item(part), node[part]
+            elif i < len(loc) - 1:
+                continue
+            keys.append(part)
+        return (pos[0] + 1, pos[1] + 1), keys
+
+    def locate(self, loc: Iterable[Any]) -> tuple[int, int]:
+        """1-based (line, col) of the deepest part of ``loc`` present in the file (see :meth:`walk`)."""
+        return self.walk(loc)[0]
 
     def problem(self, field: str, message: str) -> Problem:
         """A problem at a dotted field path (``"terrain.width_m"``)."""
@@ -132,10 +140,10 @@ def resolve_run(run_file: RunScenarioFile, doc: SourceDoc, overrides: dict[str, 
     try:
         run = RunScenario.model_validate(data)
     except ValidationError as exc:
-        problems = []
-        for err in exc.errors():
-            field = ".".join(str(p) for p in err["loc"])
-            problems.append(doc.problem(field, f"{err['msg']} (after overrides {overrides or {}})"))
+        problems = [_problem_from_error(RunScenario, doc, err) for err in exc.errors()]
+        if overrides:
+            for problem in problems:
+                problem.message += f" (after overrides {overrides})"
         raise InputError(problems) from None
     problems = [doc.problem(field, message + (f" (after overrides {overrides})" if overrides else ""))
                 for field, message in semantic_problems(run)]
@@ -258,9 +266,8 @@ def _tagged_nodes(node: Any, loc: tuple):
 
 def _problem_from_error(model: type[BaseModel], doc: SourceDoc, err: dict) -> Problem:
     loc = tuple(err["loc"])
-    line, col = doc.locate(loc)
-    keys = [p for p in loc if _is_key_path(doc.node, loc, p)]
-    field = ".".join(str(p) for p in keys) or ".".join(str(p) for p in loc)
+    (line, col), keys = doc.walk(loc)
+    field = ".".join(str(p) for p in keys)
     message = err["msg"]
     if err["type"] == "extra_forbidden":
         name = str(loc[-1])
@@ -273,23 +280,6 @@ def _problem_from_error(model: type[BaseModel], doc: SourceDoc, err: dict) -> Pr
     elif "input" in err and not isinstance(err["input"], (dict, list)):
         message = f"{message} (got {err['input']!r})"
     return Problem(str(doc.path), line, col, field, message)
-
-
-def _is_key_path(root: Any, loc: tuple, part: Any) -> bool:
-    """True when ``part`` is a real key/index on the way down ``loc`` (not a union tag)."""
-    node = root
-    for p in loc:
-        if isinstance(node, CommentedMap) and p in node:
-            if p is part:
-                return True
-            node = node[p]
-        elif isinstance(node, CommentedSeq) and isinstance(p, int) and 0 <= p < len(node):
-            if p is part:
-                return True
-            node = node[p]
-        elif p is part:
-            return p == loc[-1]  # a missing or unknown final key is still a field name
-    return False
 
 
 def _fields_at(model: Any, loc: tuple) -> list[str]:
