@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from study.errors import InputError, Problem
+from study.files import write_json
 
 SPEED_INPUT = "speed_kmh"
 RIDE_RESPONSES = ("y1_driver_av_mps2", "y2_driver_awz_mps2", "y3_travel_rms_m", "y4_gunner_av_mps2")
@@ -39,7 +40,7 @@ def after_study(study_dir: str | Path, log=print) -> dict[str, Path]:
         written["fit"] = out / "fit.json"
         thresholds = threshold_document(meta, inputs, fits)
         if thresholds is not None:
-            (out / "thresholds.json").write_text(json.dumps(thresholds, indent=1, allow_nan=False))
+            write_json(out / "thresholds.json", thresholds, sort_keys=False)
             written["thresholds"] = out / "thresholds.json"
     from study.report.build import build_report
 
@@ -58,7 +59,7 @@ def write_passability(out: Path, meta: dict) -> bool:
     if target.is_file() or not base or not Path(base).is_file():
         return False
     run_file, doc = load_run_file(base)
-    target.write_text(json.dumps(passability(resolve_vehicle(run_file, doc)), indent=1))
+    write_json(target, passability(resolve_vehicle(run_file, doc)), sort_keys=False)
     return True
 
 
@@ -88,7 +89,7 @@ def fit_study(out: Path, meta: dict, inputs: list[str], log=print) -> dict:
     if results:
         bounds = [(v["min"], v["max"]) for v in meta["variables"]]
         document = fit_document(results, inputs, rel_rmse, bounds)
-        (out / "fit.json").write_text(json.dumps(document, indent=1, allow_nan=False))
+        write_json(out / "fit.json", document, sort_keys=False)
     return results
 
 

@@ -19,12 +19,13 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from study.files import atomic_write, write_json
 
 OUTCOMES = ("completed", "failed", "not_passed")
 
@@ -51,11 +52,10 @@ class RunResult:
         if self.timeseries:
             names = list(self.timeseries)
             data = np.column_stack([np.asarray(self.timeseries[n], dtype=float) for n in names])
-            _atomic_write(d / "timeseries.csv",
-                          lambda f: np.savetxt(f, data, delimiter=",", header=",".join(names),
-                                               comments="", fmt="%.9g"))
-        _atomic_write(d / "summary.json",
-                      lambda f: f.write(json.dumps(_jsonable(summary), indent=2, sort_keys=True).encode()))
+            atomic_write(d / "timeseries.csv",
+                         lambda f: np.savetxt(f, data, delimiter=",", header=",".join(names),
+                                              comments="", fmt="%.9g"))
+        write_json(d / "summary.json", _jsonable(summary))
 
     @classmethod
     def read(cls, directory: str | os.PathLike) -> "RunResult":
@@ -79,22 +79,10 @@ def _jsonable(obj):
     if isinstance(obj, (list, tuple)):
         return [_jsonable(v) for v in obj]
     if isinstance(obj, np.generic):
-        return obj.item()
+        return _jsonable(obj.item())
     if isinstance(obj, np.ndarray):
-        return obj.tolist()
+        return _jsonable(obj.tolist())
     if isinstance(obj, float) and not np.isfinite(obj):
         return None
     return obj
 
-
-def _atomic_write(path: Path, writer) -> None:
-    """Write through a temporary file in the same folder, then ``os.replace``: never half a file."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            writer(f)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise

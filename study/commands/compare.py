@@ -17,15 +17,14 @@ import argparse
 import csv
 import hashlib
 import json
-import os
 import sys
-import tempfile
 from pathlib import Path
 from typing import Callable
 
 import numpy as np
 
 from study.errors import EXIT_OK, EXIT_RUNTIME, InputError, Problem
+from study.files import write_json
 
 AXES = ("ax_mps2", "ay_mps2", "az_mps2")
 WEIGHTINGS = {"ax_mps2": "Wd", "ay_mps2": "Wd", "az_mps2": "Wk"}
@@ -205,12 +204,5 @@ def write_verification(case: dict, out_dir: Path) -> Path:
     if not isinstance(cases, list):
         raise InputError(Problem(str(path), 1, 1, "", "must be a JSON list of cases"))
     cases = [c for c in cases if not (isinstance(c, dict) and c.get("case") == case["case"])] + [case]
-    fd, tmp = tempfile.mkstemp(dir=out_dir, prefix="verification.json.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            json.dump(cases, f, indent=1)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    write_json(path, cases, sort_keys=False)
     return path

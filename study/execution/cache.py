@@ -26,7 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from study import MODEL_VERSION
-from study.results import _atomic_write
+from study.files import write_json
 
 SCENARIO_FILE = "scenario.json"
 RECORD_FILE = "responses.json"
@@ -96,16 +96,3 @@ def needs_run(record: dict | None, retry_failed: bool = False, force: bool = Fal
     if force or record is None:
         return True
     return retry_failed and record.get("outcome") == "failed"
-
-
-def write_json(path: str | Path, obj: Any) -> None:
-    """Write ``obj`` as indented JSON (sorted keys, trailing newline) atomically."""
-    text = json.dumps(obj, indent=2, sort_keys=True, allow_nan=False) + "\n"
-    write_text(path, text)
-
-
-def write_text(path: str | Path, text: str) -> None:
-    """Write a UTF-8 text file atomically (temporary file in the same folder, then ``os.replace``)."""
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    _atomic_write(p, lambda f: f.write(text.encode("utf-8")))

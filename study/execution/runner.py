@@ -46,8 +46,9 @@ from study.config.study_file import RESPONSE_NAMES, StudyFile
 from study.doe import make_design, make_test_points
 from study.errors import InputError, Problem
 from study.execution.cache import (LOG_FILE, SCENARIO_FILE, clear_results, needs_run, read_record, run_folder,
-                                   run_key, write_json, write_record, write_text)
+                                   run_key, write_record)
 from study.execution.executors import ExecutorLost, Task, make_backend, run_tasks
+from study.files import write_json, write_text
 from study.results import OUTCOMES, RunResult
 
 TABLE_FILE = "table.csv"
