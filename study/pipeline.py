@@ -8,7 +8,6 @@ no simulation. Surrogates are fitted on completed runs only; a response that can
 """
 from __future__ import annotations
 
-import csv
 import json
 from pathlib import Path
 
@@ -137,15 +136,12 @@ def threshold_document(meta: dict, inputs: list[str], fits: dict) -> dict | None
 
 
 def _completed(path: Path, inputs: list[str], response: str) -> tuple[np.ndarray, np.ndarray]:
-    """Inputs and one response of the completed rows whose response has a value."""
-    with open(path, newline="", encoding="utf-8") as f:
-        rows = [r for r in csv.DictReader(f) if r.get("outcome") == "completed" and (r.get(response) or "").strip()]
-    if not rows:
-        return np.empty((0, len(inputs))), np.empty(0)
-    X = np.array([[float(r[name]) for name in inputs] for r in rows])
-    y = np.array([float(r[response]) for r in rows])
-    keep = np.isfinite(y) & np.all(np.isfinite(X), axis=1)
-    return X[keep], y[keep]
+    """Inputs ``(n, len(inputs))`` and one response ``(n,)`` of the completed rows of a study table
+    (a missing value in a completed row is an InputError naming file, line and column)."""
+    from study.commands.fit import read_table
+
+    table, _ = read_table(str(path), inputs + [response])
+    return table[:, :-1], table[:, -1]
 
 
 def _read_meta(out: Path) -> dict:
