@@ -1,30 +1,17 @@
 """A tiny road study with the real model (Exudyn) and the real indices, through the YAML loader.
 
 Two grid points and one test point of 0.3 s driving each, in two worker processes; then the same
-study again, which must compute nothing. Skipped while the simulation, the metrics or the
-reference vehicle are not there yet.
+study again, which must compute nothing.
 """
 from __future__ import annotations
 
 import csv
-import importlib.util
 import math
 from pathlib import Path
 
-import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 VEHICLE = ROOT / "scenarios" / "vehicles" / "reference.yaml"
-
-for module in ("study.simulate", "study.metrics.indices"):
-    try:
-        found = importlib.util.find_spec(module) is not None
-    except ImportError:
-        found = False
-    if not found:
-        pytest.skip(f"{module} is not importable yet (its issue is not done)", allow_module_level=True)
-if not VEHICLE.is_file():
-    pytest.skip(f"{VEHICLE.relative_to(ROOT)} does not exist yet", allow_module_level=True)
 
 BASE = f"""kind: run
 name: tiny_road

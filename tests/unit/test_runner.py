@@ -292,8 +292,6 @@ def test_test_points_that_cannot_be_placed_are_bad_input(tmp_path):
 def test_a_study_file_through_the_loader_records_its_sources(tmp_path, counter):
     from study.config.loader import load_study
 
-    if not Path(fake.REFERENCE_VEHICLE).is_file():
-        pytest.skip("scenarios/vehicles/reference.yaml does not exist yet")
     (tmp_path / "base.yaml").write_text(
         f"kind: run\nvehicle: {Path(fake.REFERENCE_VEHICLE).resolve()}\n"
         "terrain: {type: wall, height_m: 0.4, position_m: 12.0, length_m: 40.0}\n"

@@ -17,8 +17,6 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-import pytest
-from pydantic import ValidationError
 
 from study.config.loader import load_vehicle, set_dotted
 from study.config.scenario import RunScenario
@@ -35,14 +33,8 @@ BASE = {"name": "fake", "terrain": {"type": "trench", "width_m": 2.0, "depth_m":
 
 @functools.cache
 def make_vehicle() -> VehicleSpec:
-    """A vehicle for fake scenarios: a bare placeholder while the vehicle model allows it, else the
-    shipped reference vehicle."""
-    try:
-        return VehicleSpec(name="test vehicle")
-    except ValidationError:
-        if not os.path.isfile(REFERENCE_VEHICLE):
-            pytest.skip("VehicleSpec needs more than a name and scenarios/vehicles/reference.yaml is missing")
-        return load_vehicle(REFERENCE_VEHICLE)
+    """The shipped reference vehicle, for fake scenarios."""
+    return load_vehicle(REFERENCE_VEHICLE)
 
 
 @dataclass
