@@ -48,14 +48,16 @@ class _Stop(Exception):
         self.outcome, self.reason = outcome, reason
 
 
-def simulate(scenario, progress: bool = False, log=None) -> RunResult:
+def simulate(scenario, progress: bool = False, log=None, settled_dir=None) -> RunResult:
     """Simulate one :class:`~study.config.scenario.RunScenario`; never raises.
 
     ``progress``: show a tqdm bar over simulated time; ``log``: a ``logging.Logger`` or a callable
-    taking one message string; None logs to the ``study.simulate`` logger.
+    taking one message string; None logs to the ``study.simulate`` logger. ``settled_dir``: a
+    folder of settled states (:mod:`study.vehicle.settled`): the run starts driving from a stored
+    state of its key instead of settling, or stores the state it settled to.
     """
     wall0 = time.perf_counter()
-    run = _Run(scenario, progress, log)
+    run = _Run(scenario, progress, log, settled_dir)
     try:
         run.execute()
     except _Stop as stop:
@@ -70,8 +72,10 @@ def simulate(scenario, progress: bool = False, log=None) -> RunResult:
 
 
 class _Run:
-    def __init__(self, scenario, progress: bool, log):
+    def __init__(self, scenario, progress: bool, log, settled_dir=None):
         self.sc = scenario
+        self.settled_dir = settled_dir
+        self.settle_reused = False
         self.progress = progress
         self.log = log
         self.outcome, self.reason = "completed", ""
@@ -103,6 +107,7 @@ class _Run:
         x_hi = min(float(terrain.length_m) + 0.0, target * self.drive_time + 20.0)
         x_range = (-10.0, max(x_hi, 15.0))
         pts, tris, mu = _crop(terrain.mesh, *x_range)
+        self.ground_mesh = (pts, tris, mu)
         foot = np.linspace(-3.0, 3.0, 25)
         start_z = float(np.max(terrain.height(foot[:, None], np.array([[-0.5], [0.5]]).T * spec.track.gauge_m)))
         self.model = m = build_vehicle(spec, pts, tris, mu, start_height_m=start_z,
@@ -123,9 +128,8 @@ class _Run:
         self.bar_t = 0.0
 
         self.phase = "settle"
-        self._solve(0.0, sc.settle_s)
+        self._settle()
         from study.vehicle.probe import impose_forward_speed
-        self.static = self.probe.static_state()
         self.say(f"settled at t = {sc.settle_s:g} s: wheel loads / weight {self.static['wheel_load_sum_over_weight']:.4f}, "
                  f"ground reaction / weight {self.static['ground_reaction_over_weight']:.4f}")
         pos, _, rot, _ = self.probe.hull()
@@ -137,6 +141,38 @@ class _Run:
         self.slow_since = None
         self.phase = "drive"
         self._solve(sc.settle_s, sc.settle_s + self.drive_time)
+
+    def _settle(self) -> None:
+        """Settle at standstill for ``settle_s``, or load the state a run of the same key settled to."""
+        from study.vehicle.exu import exu
+        from study.vehicle.settled import SettledStore, settle_key
+
+        sc = self.sc
+        store = key = None
+        if self.settled_dir is not None and sc.settle_s > 0:
+            store = SettledStore(self.settled_dir)
+            key = settle_key(sc, *self.ground_mesh, exu.__version__, MODEL_VERSION)
+            state = store.load(key)
+            if state is not None and len(state["q"]) == self.model.mbs.systemData.ODE2Size():
+                for config in (exu.ConfigurationType.Initial, exu.ConfigurationType.Current):
+                    self.model.mbs.systemData.SetODE2Coordinates(state["q"], configuration=config)
+                for name, value in state["controller"].items():
+                    setattr(self.ctrl, name, value)
+                self._apply_torques(*self.ctrl.torques)  # the loads the last settling step left applied
+                self.static = state["static"]
+                self.settle_reused = True
+                self.stats["simulated_time_s"] = float(sc.settle_s)
+                self.say(f"settled state {key[:16]} reused (settling skipped)")
+                if self.bar is not None:
+                    self.bar.update(round(float(sc.settle_s), 3))
+                    self.bar_t = float(sc.settle_s)
+                return
+        self._solve(0.0, sc.settle_s)
+        self.static = self.probe.static_state()
+        if store is not None:
+            c = self.ctrl
+            store.save(key, self.model.mbs.systemData.GetODE2Coordinates(),
+                       {"integral": c.integral, "torques": list(c.torques), "last_t": c.last_t}, self.static)
 
     def _solve(self, t_start: float, t_end: float) -> None:
         from study.vehicle.exu import exu
@@ -194,9 +230,7 @@ class _Run:
         dyaw = math.remainder(yaw - self.yaw0, 2 * math.pi) if driving else 0.0
         lateral = float(pos[1] - self.y0) if driving else 0.0
         tl, tr = self.ctrl.update(ts, speed, dyaw, float(om[2]) if driving else 0.0, omegas, lateral)
-        for side, tq in zip(self.model.sides, (tl, tr)):
-            mbs.SetLoadParameter(side.sprocket_load, "loadVector", [0.0, tq, 0.0])
-            mbs.SetLoadParameter(side.hull_load, "loadVector", [0.0, -tq, 0.0])
+        self._apply_torques(tl, tr)
         self.step += 1
         # the step about to be computed ends at the state the next call samples (or the phase's last state)
         self.settings.timeIntegration.explicit.computeEndOfStepAccelerations = (
@@ -208,6 +242,13 @@ class _Run:
         if self.bar is not None and ts - self.bar_t >= 0.05:
             self.bar.update(round(ts - self.bar_t, 3))
             self.bar_t = ts
+
+    def _apply_torques(self, left_nm: float, right_nm: float) -> None:
+        """Sprocket drive torques [N m], reacted on the hull."""
+        mbs = self.model.mbs
+        for side, tq in zip(self.model.sides, (left_nm, right_nm)):
+            mbs.SetLoadParameter(side.sprocket_load, "loadVector", [0.0, tq, 0.0])
+            mbs.SetLoadParameter(side.hull_load, "loadVector", [0.0, -tq, 0.0])
 
     def _check(self, ts, pos, rot, roll, pitch, speed) -> None:
         sol = self.sc.solver
@@ -264,11 +305,14 @@ class _Run:
             ts = {name: data[:, i].copy() for i, name in enumerate(CHANNELS)}
         sol = self.sc.solver
         sim = float(self.stats["simulated_time_s"])
+        integrated = sim - (float(self.sc.settle_s) if self.settle_reused else 0.0)
         summary = {
             "model_version": MODEL_VERSION, "outcome": self.outcome, "reason": self.reason,
             "settle_s": float(self.sc.settle_s), "time_base": "time_s = 0 when driving starts; settling excluded",
             "simulated_time_s": sim, "driving_time_s": max(sim - float(self.sc.settle_s), 0.0),
-            "wall_time_s": wall, "real_time_factor": sim / wall if wall > 0 else None,
+            "settle_reused": self.settle_reused,
+            # the real-time factor counts only the time integrated by this run (not a reused settle)
+            "wall_time_s": wall, "real_time_factor": integrated / wall if wall > 0 else None,
             "solver": sol.model_dump(), "speed_target_mps": self.sc.speed_kmh / 3.6,
             "sample_rate_hz": 1.0 / (self.sample_every * sol.step_size_s) if hasattr(self, "sample_every") else None,
             "max_penetration_m": self.stats["max_penetration_m"],

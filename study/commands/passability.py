@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import tempfile
 from pathlib import Path
 
 from study.config.loader import load_vehicle
@@ -54,14 +55,20 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _verify(spec, result, tolerance_m):
+    from study.simulate import simulate
+
+    with tempfile.TemporaryDirectory(prefix="passability-settled-") as settled:  # the runs share one settled state
+        return _bracket(spec, result, tolerance_m, simulate, settled)
+
+
+def _bracket(spec, result, tolerance_m, simulate, settled):
     from study.config.scenario import RunScenario
     from study.passability import verify_limit
-    from study.simulate import simulate
 
     def passes(terrain):
         scenario = RunScenario(vehicle=spec, terrain=terrain, speed_kmh=VERIFY_SPEED_KMH, distance_m=DRIVE_M,
                                name="passability")
-        outcome = simulate(scenario).outcome
+        outcome = simulate(scenario, settled_dir=settled).outcome
         return outcome == "completed"
 
     static = result["trench"]["static_method_m"]

@@ -25,6 +25,7 @@ their own run folders.
 from __future__ import annotations
 
 import csv
+import functools
 import hashlib
 import io
 import logging
@@ -55,6 +56,8 @@ TABLE_FILE = "table.csv"
 TEST_FILE = "test.csv"
 STUDY_JSON = "study.json"
 RUNS_DIR = "runs"
+#: settled states shared by the study's runs (:mod:`study.vehicle.settled`)
+SETTLED_DIR = "settled"
 
 #: Response columns of the tables, in order.
 TABLE_RESPONSES = RESPONSE_NAMES
@@ -140,7 +143,7 @@ def run_study(loaded: StudySource, out_dir: str | Path, executor: str = "process
     study = loaded.study
     out = Path(out_dir)
     backend = make_backend(executor, jobs, dask_address)
-    simulate_fn = simulate_fn or _default_simulate()
+    simulate_fn = simulate_fn or _default_simulate(out / SETTLED_DIR)
     responses_fn = responses_fn or _default_responses()
     evaluation = {"start_s": float(study.report.evaluation_start_s)}
 
@@ -229,12 +232,13 @@ def metrics_responses(timeseries: dict, evaluation: dict) -> dict[str, float]:
     return compute_responses(timeseries, ResponseSettings(**evaluation))
 
 
-def _default_simulate() -> SimulateFn:
+def _default_simulate(settled_dir: Path) -> SimulateFn:
+    """:func:`study.simulate.simulate` sharing one settled state per key through ``settled_dir``."""
     try:
         from study.simulate import simulate
     except ImportError as exc:
         raise StudyRunError(f"the simulation is not available (study.simulate: {exc})") from exc
-    return simulate
+    return functools.partial(simulate, settled_dir=str(settled_dir))
 
 
 def _default_responses() -> ResponsesFn:

@@ -74,3 +74,23 @@ def test_flat_30kmh_10s():
     assert abs(np.mean(ts["track_slip"][after])) < 0.05
     assert np.max(np.abs(ts["hull_lateral_m"])) < 0.2
     assert r.summary["max_shoe_lateral_offset_m"] < 0.02
+
+
+def test_settled_state_reuse(tmp_path):
+    """A run driving from a stored settled state is the run that settled it, bit for bit; another
+    ground mesh under the footprint is another key (study/vehicle/settled.py)."""
+    sc = scenario(speed_kmh=30.0, duration_s=0.2, settle_s=0.2)
+    fresh = simulate(sc, settled_dir=tmp_path)
+    stored = list(tmp_path.glob("*.npz"))
+    reused = simulate(sc, settled_dir=tmp_path)
+    assert fresh.outcome == reused.outcome == "completed"
+    assert not fresh.summary["settle_reused"] and reused.summary["settle_reused"]
+    assert len(stored) == 1 and list(tmp_path.glob("*.npz")) == stored
+    for name in CHANNELS:
+        np.testing.assert_array_equal(reused.timeseries[name], fresh.timeseries[name], err_msg=name)
+    assert reused.summary["static"] == fresh.summary["static"]
+    assert reused.summary["simulated_time_s"] == pytest.approx(fresh.summary["simulated_time_s"])
+    road = scenario(speed_kmh=30.0, duration_s=0.01, settle_s=0.01,
+                    terrain={"type": "iso8608", "road_class": "C", "length_m": 60.0, "lead_in_m": 15.0})
+    assert not simulate(road, settled_dir=tmp_path).summary["settle_reused"]
+    assert len(list(tmp_path.glob("*.npz"))) == 2
