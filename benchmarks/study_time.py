@@ -4,10 +4,13 @@ Usage: python benchmarks/study_time.py [--probe-s 1.0] [--cores 2] [--append]
 
 For each paper study (scenarios/paper/*.yaml) one representative design point (the middle of the
 design space) is simulated for ``--probe-s`` seconds of driving; its real-time factor (simulated /
-wall time, build and settling included) times the study's total simulated time (settling plus
-driving of every training and test point) gives the study's wall time on ``--cores`` parallel
-processes. Prints the figures and the machine load; ``--append`` adds them to
-benchmarks/RESULTS.md with the date and commit.
+wall time, build and settling included) times the study's total simulated time gives the study's
+wall time on ``--cores`` parallel processes (assuming they do not slow each other: the measured
+study wall time in RESULTS.md is the check). The total simulated time is the driving of every
+training and test point plus one settling per study: the runs of a paper study share their settled
+state (study/vehicle/settled.py; one key per study, as the flat lead-ins are meshed alike).
+Prints the figures and the machine load; ``--append`` adds them to benchmarks/RESULTS.md with the
+date and commit.
 """
 from __future__ import annotations
 
@@ -33,10 +36,8 @@ def study_plan(path: Path) -> tuple[object, list[dict], float]:
     loaded = load_study(path)
     training = make_design(loaded.study)
     points = training + make_test_points(loaded.study, training)
-    total = 0.0
-    for point in points:
-        scenario = loaded.scenario_for(point)
-        total += scenario.settle_s + scenario.drive_time_s
+    scenarios = [loaded.scenario_for(point) for point in points]
+    total = max(s.settle_s for s in scenarios) + sum(s.drive_time_s for s in scenarios)
     return loaded, points, total
 
 

@@ -14,3 +14,6 @@ speed_kmh: 20.0
 duration_s: 1.5
 settle_s: 0.5
 sample_rate_hz: 500.0
+solver:                          # the fast setting: 1.6x faster, seat indices 3-5 % below the default step's
+  step_size_s: 0.0005
+  arm_tilt_inertia_scale: 4.0

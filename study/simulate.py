@@ -112,7 +112,8 @@ class _Run:
         start_z = float(np.max(terrain.height(foot[:, None], np.array([[-0.5], [0.5]]).T * spec.track.gauge_m)))
         self.model = m = build_vehicle(spec, pts, tris, mu, start_height_m=start_z,
                                        friction_regularisation_mps=sol.friction_regularisation_mps,
-                                       cell_size_m=sol.contact_cell_size_m, x_range_m=x_range)
+                                       cell_size_m=sol.contact_cell_size_m, x_range_m=x_range,
+                                       arm_tilt_inertia_scale=sol.arm_tilt_inertia_scale)
         m.contact.computeContactForces = True
         self.probe = Probe(m)
         self.ctrl = SpeedController(spec.drive, spec.sprocket_pitch_radius_m)

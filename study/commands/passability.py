@@ -17,7 +17,7 @@ from study.errors import InputError, Problem
 
 VERIFY_SPEED_KMH = 6.0
 #: Crossing layout of the verification runs [m]: obstacle 12 m ahead, 22 m driven.
-OBSTACLE_AT_M, DRIVE_M, ROAD_M = 12.0, 22.0, 40.0
+OBSTACLE_AT_M, DRIVE_M, ROAD_M = 7.0, 17.0, 40.0
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

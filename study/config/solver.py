@@ -14,12 +14,24 @@ class SolverSettings(StrictModel):
     integrator: Literal["velocity_verlet", "rk44", "rk33"] = Field(
         "velocity_verlet",
         description="Fixed-step explicit integrator (Lie-group rigid bodies): 'velocity_verlet' (default: one force "
-        "evaluation per step, stable for h omega_max < 2; use h = 1/3000 s), 'rk44' (four evaluations, "
-        "h omega_max < 2.8; use h = 5e-4 s) or 'rk33' (smaller stability limit: use a smaller step).")
+        "evaluation per step; runs at h omega_max = 1.22-1.29 of the linearised model, diverged at 1.83), "
+        "'rk44' (four evaluations, h omega_max < 2.8; use h = 5e-4 s) or 'rk33' (smaller stability "
+        "limit: use a smaller step).")
     step_size_s: float = Field(
         1.0 / 3000.0, gt=0, le=2e-3,
         description="Time step [s]; signals are sampled every floor(1 / (rate h)) steps, so choose h with "
-        "1 / (sample_rate_hz h) a whole number (1/3000 s: 500 Hz is every 6th step).")
+        "1 / (sample_rate_hz h) a whole number (1/3000 s: 500 Hz is every 6th step). The seat indices converge "
+        "slowly with h (class C road, 30 km/h, y1: 0.451 at 1/2000 s, 0.474 at 1/3000, 0.490 at 1/4000, 0.501 "
+        "at 1/6000; about 7 % below the extrapolated limit at the default); travel y3 is within 1 %.")
+    arm_tilt_inertia_scale: float = Field(
+        1.0, ge=1.0, le=20.0,
+        description="Selective mass scaling [-]: the swing arms' inertia about their longitudinal and vertical "
+        "axes, directions in which they move only by bushing deflection, times this factor; their rotation "
+        "about the pivot axis (the suspension motion) keeps its inertia. At 1 (physical) the arms' tilt modes "
+        "(3,670 and 2,710 rad/s) are the top of the linearised model and stop velocity Verlet above 1/3000 s; "
+        "at 4 they drop below the arm rocking in the pivot bushing (2,570 rad/s) and 1/2000 s runs "
+        "(h omega_max 1.29), 1.6x faster, with y1-y4 3-5 % lower than at 1/3000 s (the step, not the scaling: at 1/3000 s the scaling "
+        "changes y1-y4 by less than 1 %).")
     threads: int = Field(1, ge=1, le=16, description="Solver threads (Exudyn task manager) [-].")
     contact_cell_size_m: float = Field(
         0.3, gt=0, description="Edge length of the contact search tree cells [m] (0.25-0.35 m measured fastest).")

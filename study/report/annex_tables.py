@@ -44,6 +44,13 @@ BUILT_IN_ASSUMPTIONS = (
     ("Wall second-stage formula", "H = (l - (h_g + r) tan a) sin a + r (1 - cos a)", "reconstructed",
      "l: CoM to sprocket axle horizontally, h_g: CoM above the sprocket axle, r: sprocket radius, "
      "a: trim angle; the paper's formula (22) is lost"),
+    ("Integration step and the seat indices", "velocity Verlet at h = 1/3000 s gives y1, y2 and y4 about 7 % "
+     "below their step-converged values; y3 within 1 %", "numerical",
+     "class C road, 30 km/h, y1 = 0.451 / 0.474 / 0.490 / 0.501 m/s² at h = 1/2000, 1/3000, 1/4000, "
+     "1/6000 s, extrapolated (h²) 0.51; RK44 at 5e-4 s: 0.461 (benchmarks/RESULTS.md)"),
+    ("Run length of the road runs", "7 s evaluated (8 s driven, from 1 s): y1, y2 within 1.5 % and y4 within "
+     "4 % of a 10 s window; the suspension travel y3 scatters by up to 15 % between windows", "numerical",
+     "one class C run at 30 km/h evaluated on windows of 2-10 s (benchmarks/road_duration.py)"),
 )
 
 

@@ -104,8 +104,9 @@ def _rot_y(a: float) -> np.ndarray:
 class _Builder:
     def __init__(self, spec: VehicleSpec, ground_points: np.ndarray, ground_triangles: np.ndarray,
                  ground_friction: np.ndarray, start_height_m: float, friction_regularisation_mps: float,
-                 search_box: tuple[np.ndarray, np.ndarray], cell_size_m: float):
+                 search_box: tuple[np.ndarray, np.ndarray], cell_size_m: float, arm_tilt_inertia_scale: float):
         self.spec = spec
+        self.arm_tilt_inertia_scale = arm_tilt_inertia_scale
         self.SC = exu.SystemContainer()
         self.mbs = self.SC.AddSystem()
         self.bodies: list[Body] = []
@@ -271,7 +272,9 @@ class _Builder:
         for i, ((xw, zw), (xp, zp)) in enumerate(zip(geo.wheels, geo.pivots)):
             wheel = self.body(rw.mass_kg, _disc_inertia(rw.mass_kg, rw.radius_m, _dual_width(rw)), world(xw, zw))
             arm_pos = world(0.5 * (xw + xp), 0.5 * (zw + zp), 0.5 * y_arm)
-            arm = self.body(su.arm_mass_kg, _crank_inertia(su.arm_mass_kg, su.arm_length_m, abs(y_arm)), arm_pos)
+            ix, iy, iz = _crank_inertia(su.arm_mass_kg, su.arm_length_m, abs(y_arm))
+            tilt = self.arm_tilt_inertia_scale  # selective mass scaling of the bushing-only rotations
+            arm = self.body(su.arm_mass_kg, (tilt * ix, iy, tilt * iz), arm_pos)
             self.bearing(arm, wheel, wheel.position, damp)
             pivot = world(xp, zp, y_arm)
             self.joint(hull, arm, pivot, [kt, kt, kt, kr, kr, k_bar], [dt, dt, dt, dr, dr, su.damper_at(i)],
@@ -370,18 +373,21 @@ def _crank_inertia(m: float, length: float, offset: float) -> tuple[float, float
 def build_vehicle(spec: VehicleSpec, ground_points: np.ndarray, ground_triangles: np.ndarray,
                   ground_friction: np.ndarray, *, start_height_m: float = 0.0,
                   friction_regularisation_mps: float = 0.1, cell_size_m: float = 0.5,
-                  x_range_m: tuple[float, float] = (-10.0, 60.0)) -> VehicleModel:
+                  x_range_m: tuple[float, float] = (-10.0, 60.0), arm_tilt_inertia_scale: float = 1.0) -> VehicleModel:
     """Build and assemble the vehicle standing at x = 0 on ground of height ``start_height_m``.
 
     ``ground_points`` (N, 3), ``ground_triangles`` (M, 3), ``ground_friction`` (M,) [m, -]: static
-    ground mesh; ``x_range_m`` the x extent of the contact search box [m].
+    ground mesh; ``x_range_m`` the x extent of the contact search box [m];
+    ``arm_tilt_inertia_scale`` the selective mass scaling of the swing arms' bushing-only rotations
+    (:class:`~study.config.solver.SolverSettings`; 1 = the physical inertia).
     """
     z_lo = float(np.min(ground_points[:, 2])) - 1.0
     z_hi = float(np.max(ground_points[:, 2])) + 4.0
     box = (np.array([x_range_m[0], -0.5 * spec.track.gauge_m - 2.0, z_lo]),
            np.array([x_range_m[1], 0.5 * spec.track.gauge_m + 2.0, z_hi]))
     b = _Builder(spec, np.asarray(ground_points, float), np.asarray(ground_triangles, int),
-                 np.asarray(ground_friction, float), start_height_m, friction_regularisation_mps, box, cell_size_m)
+                 np.asarray(ground_friction, float), start_height_m, friction_regularisation_mps, box, cell_size_m,
+                 arm_tilt_inertia_scale)
     hull = b.hull()
     sides = [b.side(hull, +1.0), b.side(hull, -1.0)]
     b.mbs.Assemble()

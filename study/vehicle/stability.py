@@ -11,10 +11,22 @@ Measured on the reference vehicle (231 bodies): RK44 h = 5e-4 s stable, 1e-3 s d
 the arm rocking and shoe pitch modes. With a thin-disc tilt inertia (m r^2 / 4) of the 40 kg
 support rollers their tilt bushing was the top undamped frequency (3,727 rad/s, linearised model)
 and made velocity Verlet diverge at 2.5e-4 s; the dual-wheel cylinder inertia (builder) removes it.
+
+:func:`linearised_top_modes` gives the exact picture: the eigenvalues of the model linearised at
+its settled state (contact stiffness included). With the physical arm inertia the top modes are
+the swing arms' tilt in their bushings (3,666 rad/s about the arm's longitudinal axis, 2,706 rad/s
+about the vertical), so velocity Verlet runs at 1/3000 s (h omega_max = 1.22) and diverged at
+1/2000 s within 20 ms (1.83; with half the bushing stiffness too). Selective mass scaling of those
+two arm rotations by 4 (``SolverSettings.arm_tilt_inertia_scale``) leaves the arm rocking against
+its pivot bushing (2,570 rad/s) and the shoe pitch (1,906 rad/s) on top: 1/2000 s then has
+h omega_max = 1.29 and ran a 9 s road run (1.6x faster, but the seat indices are step-sensitive:
+see ``SolverSettings.step_size_s``).
 """
 from __future__ import annotations
 
 import math
+
+import numpy as np
 
 from study.config.vehicle import VehicleSpec
 from study.vehicle.builder import _crank_inertia, _disc_inertia, _dual_width
@@ -23,11 +35,11 @@ from study.vehicle.builder import _crank_inertia, _disc_inertia, _dual_width
 STABILITY_LIMIT = {"rk44": 2.8, "velocity_verlet": 2.0}
 
 
-def step_limits(spec: VehicleSpec, h: float) -> dict[str, float]:
-    """h * omega (or h * d / m) per element type [-], largest first."""
+def step_limits(spec: VehicleSpec, h: float, arm_tilt_inertia_scale: float = 1.0) -> dict[str, float]:
+    """h * omega (or h * d / m) per element type [-], largest first (single-element estimates)."""
     t, b, c, s, rw = spec.track, spec.bushings, spec.contact, spec.suspension, spec.road_wheels
     arm_offset = 0.5 * rw.gap_m + rw.disc_width_m + 0.15
-    ix_arm = _crank_inertia(s.arm_mass_kg, s.arm_length_m, arm_offset)[0]
+    ix_arm = arm_tilt_inertia_scale * _crank_inertia(s.arm_mass_kg, s.arm_length_m, arm_offset)[0]
     lateral = 0.5 * arm_offset
     # the two bushings (pivot, wheel bearing) sit at +-(L/2, offset/2) from the arm's centre: rocking
     # about the horizontal axis normal to that diagonal has the full lever
@@ -60,3 +72,33 @@ def step_limits(spec: VehicleSpec, h: float) -> dict[str, float]:
         h * 0.9 * wheel_load / pads_under_wheel / (0.1 * t.mass_kg))
     limits["support roller tilt damping (h d / I)"] = h * b.tilt_damping_nmsprad / roller_tilt
     return dict(sorted(limits.items(), key=lambda kv: -kv[1]))
+
+
+def body_names(model) -> dict[int, str]:
+    """First ODE2 index of every body -> a readable name (``hull``, ``arm0_2``: side 0, station 2...)."""
+    names = {model.hull.ode2: "hull"}
+    for i, side in enumerate(model.sides):
+        names[side.sprocket.ode2] = f"sprocket{i}"
+        names[side.idler.ode2] = f"idler{i}"
+        for kind in ("wheels", "arms", "rollers", "shoes"):
+            for j, body in enumerate(getattr(side, kind)):
+                names[body.ode2] = f"{kind[:-1]}{i}_{j}"
+    return names
+
+
+def linearised_top_modes(model, count: int = 10) -> list[dict]:
+    """The ``count`` highest undamped angular frequencies of ``model`` linearised at its current
+    state (call it settled: contact stiffness enters where contacts are closed).
+
+    Each entry: ``omega_rps`` [rad/s], ``body`` (name of the body with the largest modal
+    coordinate) and ``coordinate`` (0-2 position, 3-5 rotation vector, in the body's frame)."""
+    values, vectors = model.mbs.ComputeODE2Eigenvalues(computeComplexEigenvalues=False, useAbsoluteValues=True)
+    omega = np.sqrt(np.abs(np.asarray(values, float)))
+    names = body_names(model)
+    starts = np.array(sorted(names))
+    out = []
+    for k in np.argsort(-omega)[:count]:
+        i = int(np.argmax(np.abs(vectors[:, k])))
+        first = int(starts[np.searchsorted(starts, i, side="right") - 1])
+        out.append({"omega_rps": float(omega[k]), "body": names[first], "coordinate": i - first})
+    return out

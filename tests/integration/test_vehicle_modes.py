@@ -32,3 +32,34 @@ def test_free_decay_frequency(mode):
     spec = VehicleSpec.model_validate(YAML(typ="safe").load(REFERENCE.read_text()))
     r = free_decay(spec, mode, settle_s=1.0, duration_s=2.5)
     assert 1.0 <= r["frequency_hz"] <= 2.5, r["frequency_hz"]
+
+
+def _settled_model(solver: dict):
+    """The full model after 0.2 s of settling with ``solver`` settings (driving not started)."""
+    from study.config.scenario import RunScenario
+    from study.simulate import _Run
+
+    sc = RunScenario.model_validate(dict(vehicle=YAML(typ="safe").load(REFERENCE.read_text()),
+                                         terrain={"type": "flat", "length_m": 40.0}, speed_kmh=1.0,
+                                         duration_s=0.001, settle_s=0.2, solver=solver))
+    run = _Run(sc, False, None)
+    run.execute()
+    assert run.outcome == "completed"
+    run.close()
+    return run.model, sc.solver
+
+
+def test_linearised_model_stays_inside_the_measured_step_margin():
+    """h omega_max of the settled, linearised model: velocity Verlet runs at 1.22 (the default) and 1.29
+    (the scaled 1/2000 s setting) and diverged at 1.83 (study/vehicle/stability.py). The default's top mode
+    is the swing arms' tilt in their bushings; scaling that inertia by 4 moves it below the arm rocking."""
+    from study.vehicle.stability import linearised_top_modes
+
+    model, solver = _settled_model({})
+    top = linearised_top_modes(model, 1)[0]
+    assert solver.step_size_s * top["omega_rps"] < 1.25, top
+    assert top["body"].startswith("arm") and top["coordinate"] in (3, 5), top  # tilt about x or z
+    fast, fast_solver = _settled_model({"step_size_s": 1 / 2000, "arm_tilt_inertia_scale": 4.0})
+    top = linearised_top_modes(fast, 1)[0]
+    assert fast_solver.step_size_s * top["omega_rps"] < 1.32, top
+    assert top["coordinate"] not in (3, 5) or not top["body"].startswith("arm"), top
