@@ -69,6 +69,15 @@ def semantic_problems(run: _RunFields) -> list[tuple[str, str]]:
                          f"road of {run.terrain.length_m:g} m is shorter than the run needs: "
                          f"{run.speed_kmh:g} km/h for {run.drive_time_s:g} s is "
                          f"{run.speed_mps * run.drive_time_s:.1f} m, plus {ROAD_MARGIN_M:g} m margin"))
+    steps = 1.0 / (run.sample_rate_hz * run.solver.step_size_s)
+    if abs(steps - round(steps)) > 1e-6 * steps or round(steps) < 1:
+        rate = 1.0 / run.solver.step_size_s
+        divisions = [rate / k for k in range(1, int(rate // 250) + 1) if rate / k <= 2000.0]
+        choices = ", ".join(f"{r:g}" for r in ([r for r in divisions if abs(r - round(r)) < 1e-9] or divisions))
+        problems.append(("sample_rate_hz",
+                         f"{run.sample_rate_hz:g} Hz is not the solver rate {rate:g} Hz (step "
+                         f"{run.solver.step_size_s:.6g} s) divided by a whole number: signals are taken at "
+                         f"steps; choose one of {choices} Hz"))
     position = getattr(run.terrain, "position_m", None)
     if position is not None and position >= run.terrain.length_m:
         problems.append(("terrain.position_m",

@@ -19,8 +19,8 @@ class SolverSettings(StrictModel):
         "limit: use a smaller step).")
     step_size_s: float = Field(
         1.0 / 3000.0, gt=0, le=2e-3,
-        description="Time step [s]; signals are sampled every floor(1 / (rate h)) steps, so choose h with "
-        "1 / (sample_rate_hz h) a whole number (1/3000 s: 500 Hz is every 6th step). The seat indices converge "
+        description="Time step [s]; signals are taken every 1 / (rate h) steps, which must be a whole number (a scenario file "
+        "with another rate is refused; 1/3000 s: 500 Hz is every 6th step). The seat indices converge "
         "slowly with h (class C road, 30 km/h, y1: 0.451 at 1/2000 s, 0.474 at 1/3000, 0.490 at 1/4000, 0.501 "
         "at 1/6000; about 7 % below the extrapolated limit at the default); travel y3 is within 1 %.")
     arm_tilt_inertia_scale: float = Field(

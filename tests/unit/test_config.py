@@ -90,6 +90,17 @@ def test_missing_vehicle_file_names_file_line_field(scenarios_copy, capsys):
     assert f"{f}:{_line_of(f, 'vehicle:')}:1: vehicle: vehicle file not found" in err
 
 
+def test_sample_rate_not_a_division_of_the_solver_rate_is_refused(scenarios_copy, capsys):
+    """Signals are taken at solver steps: 400 Hz at 3000 Hz would silently become 428.6 Hz."""
+    f = scenarios_copy / "checks" / "flat_30kmh.yaml"
+    _edit(f, "sample_rate_hz: 500.0", "sample_rate_hz: 400.0")
+    assert main(["validate", str(f)]) == 2
+    err = capsys.readouterr().err
+    assert (f"{f}:{_line_of(f, 'sample_rate_hz')}:1: sample_rate_hz: 400 Hz is not the solver rate 3000 Hz "
+            "(step 0.000333333 s) divided by a whole number") in err
+    assert "choose one of 1500, 1000, 750, 600, 500, 375, 300, 250 Hz" in err
+
+
 def test_every_problem_is_reported_at_once(scenarios_copy):
     f = scenarios_copy / "checks" / "flat_30kmh.yaml"
     _edit(f, "speed_kmh: 30.0", "speed_kmh: -30.0")
