@@ -29,6 +29,7 @@ import numpy as np
 from study.config.vehicle import VehicleSpec
 from study.vehicle import geometry
 from study.vehicle.exu import RigidBodyInertia, exu, items
+from study.vehicle.inertia import crank_inertia, disc_inertia, dual_width
 from study.vehicle.meshes import dual_wheel_mesh
 
 GRAVITY_MPS2 = 9.81
@@ -244,13 +245,13 @@ class _Builder:
         damp = sp.drive.bearing_damping_nmsprad
 
         rp = sp.sprocket_pitch_radius_m
-        sprocket = self.body(sp.sprocket.mass_kg, _disc_inertia(sp.sprocket.mass_kg, rp, _dual_width(sp.idler)), world(*geo.sprocket))
+        sprocket = self.body(sp.sprocket.mass_kg, disc_inertia(sp.sprocket.mass_kg, rp, dual_width(sp.idler)), world(*geo.sprocket))
         self.bearing(hull, sprocket, sprocket.position, damp)
         self.rim(sprocket, _Hub(geo.hub_radius, sp.idler.disc_width_m, sp.idler.gap_m), RIM_SEGMENTS["hub"])
         self._teeth(sprocket)
 
         idl = sp.idler
-        idler = self.body(idl.mass_kg, _disc_inertia(idl.mass_kg, idl.radius_m, _dual_width(idl)), world(geo.idler_x, idl.z_m))
+        idler = self.body(idl.mass_kg, disc_inertia(idl.mass_kg, idl.radius_m, dual_width(idl)), world(geo.idler_x, idl.z_m))
         bu = sp.bushings
         kt, dt, kr, dr = (bu.translational_stiffness_npm, bu.translational_damping_nspm,
                           bu.tilt_stiffness_nmprad, bu.tilt_damping_nmsprad)
@@ -264,15 +265,15 @@ class _Builder:
         k_bar = su.torsion_stiffness_nmprad
         preload = math.radians(su.installation_angle_deg - su.static_arm_angle_deg)
         wheels, arms = [], []
-        y_arm = -sign * (0.5 * rw.gap_m + rw.disc_width_m + 0.15)  # inboard of the wheel, towards the hull
+        y_arm = -sign * geometry.arm_offset_m(sp)  # inboard of the wheel, towards the hull
         lever = su.bump_stop_lever_m
         stop_r = 0.03
         a0 = math.radians(su.static_arm_angle_deg)
         beta = math.asin(math.sin(a0) - su.design_travel_m / su.arm_length_m)  # arm angle below horizontal at the stop
         for i, ((xw, zw), (xp, zp)) in enumerate(zip(geo.wheels, geo.pivots)):
-            wheel = self.body(rw.mass_kg, _disc_inertia(rw.mass_kg, rw.radius_m, _dual_width(rw)), world(xw, zw))
+            wheel = self.body(rw.mass_kg, disc_inertia(rw.mass_kg, rw.radius_m, dual_width(rw)), world(xw, zw))
             arm_pos = world(0.5 * (xw + xp), 0.5 * (zw + zp), 0.5 * y_arm)
-            ix, iy, iz = _crank_inertia(su.arm_mass_kg, su.arm_length_m, abs(y_arm))
+            ix, iy, iz = crank_inertia(su.arm_mass_kg, su.arm_length_m, abs(y_arm))
             tilt = self.arm_tilt_inertia_scale  # selective mass scaling of the bushing-only rotations
             arm = self.body(su.arm_mass_kg, (tilt * ix, iy, tilt * iz), arm_pos)
             self.bearing(arm, wheel, wheel.position, damp)
@@ -294,7 +295,7 @@ class _Builder:
         ro = sp.support_rollers
         rollers = []
         for xr, zr in geo.rollers:
-            roller = self.body(ro.mass_kg, _disc_inertia(ro.mass_kg, ro.radius_m, _dual_width(ro)), world(xr, zr))
+            roller = self.body(ro.mass_kg, disc_inertia(ro.mass_kg, ro.radius_m, dual_width(ro)), world(xr, zr))
             self.bearing(hull, roller, roller.position, damp)
             self.rim(roller, ro, RIM_SEGMENTS["roller"])
             rollers.append(roller)
@@ -349,25 +350,6 @@ class _Hub:
     radius_m: float
     disc_width_m: float
     gap_m: float
-
-
-def _dual_width(wheel) -> float:
-    """Overall axial width of a dual wheel (two discs and the horn gap between them) [m]."""
-    return 2.0 * wheel.disc_width_m + wheel.gap_m
-
-
-def _disc_inertia(m: float, r: float, width: float = 0.0) -> tuple[float, float, float]:
-    """Solid cylinder of radius ``r`` and axial ``width`` about its axle (local y): polar m r^2 / 2,
-    tilt m (3 r^2 + w^2) / 12. The width matters: a thin-disc tilt inertia (m r^2 / 4) makes the
-    light support rollers' tilt bushing the stiffest element of the model (explicit step limit)."""
-    tilt = m * (3.0 * r * r + width * width) / 12.0
-    return (tilt, 0.5 * m * r * r, tilt)
-
-
-def _crank_inertia(m: float, length: float, offset: float) -> tuple[float, float, float]:
-    """Swing arm as a block: ``length`` along x, ``offset`` (pivot to wheel plane) along y, 0.12 m high."""
-    a = 0.12
-    return (m * (offset ** 2 + a * a) / 12.0, m * (length ** 2 + a * a) / 12.0, m * (length ** 2 + offset ** 2) / 12.0)
 
 
 def build_vehicle(spec: VehicleSpec, ground_points: np.ndarray, ground_triangles: np.ndarray,

@@ -63,6 +63,13 @@ def ground_clearance_height(spec: VehicleSpec) -> float:
     return -(rw.z_m - rw.radius_m - t.pad_radius_m) + t.pad_radius_m
 
 
+def arm_offset_m(spec: VehicleSpec) -> float:
+    """Lateral distance from a road wheel's plane to its swing arm's pivot, inboard [m]: half the horn
+    gap, one disc and 0.15 m of crank."""
+    rw = spec.road_wheels
+    return 0.5 * rw.gap_m + rw.disc_width_m + 0.15
+
+
 def arm_pivots(spec: VehicleSpec) -> np.ndarray:
     """Arm pivot positions (count, 2): trailing arms, pivot ahead of and above the wheel [m]."""
     s, rw = spec.suspension, spec.road_wheels

@@ -29,7 +29,8 @@ import math
 import numpy as np
 
 from study.config.vehicle import VehicleSpec
-from study.vehicle.builder import _crank_inertia, _disc_inertia, _dual_width
+from study.vehicle.geometry import arm_offset_m
+from study.vehicle.inertia import crank_inertia, disc_inertia, dual_width
 
 #: h * omega_max below which the integrator is stable (undamped oscillator)
 STABILITY_LIMIT = {"rk44": 2.8, "velocity_verlet": 2.0}
@@ -38,8 +39,8 @@ STABILITY_LIMIT = {"rk44": 2.8, "velocity_verlet": 2.0}
 def step_limits(spec: VehicleSpec, h: float, arm_tilt_inertia_scale: float = 1.0) -> dict[str, float]:
     """h * omega (or h * d / m) per element type [-], largest first (single-element estimates)."""
     t, b, c, s, rw = spec.track, spec.bushings, spec.contact, spec.suspension, spec.road_wheels
-    arm_offset = 0.5 * rw.gap_m + rw.disc_width_m + 0.15
-    ix_arm = arm_tilt_inertia_scale * _crank_inertia(s.arm_mass_kg, s.arm_length_m, arm_offset)[0]
+    arm_offset = arm_offset_m(spec)
+    ix_arm = arm_tilt_inertia_scale * crank_inertia(s.arm_mass_kg, s.arm_length_m, arm_offset)[0]
     lateral = 0.5 * arm_offset
     # the two bushings (pivot, wheel bearing) sit at +-(L/2, offset/2) from the arm's centre: rocking
     # about the horizontal axis normal to that diagonal has the full lever
@@ -48,7 +49,7 @@ def step_limits(spec: VehicleSpec, h: float, arm_tilt_inertia_scale: float = 1.0
     pads_per_shoe = 2 * t.pads_per_lane
     pads_under_wheel = 2 * pads_per_shoe  # a dual wheel stands on about two shoes
     ro = spec.support_rollers
-    roller_tilt = _disc_inertia(ro.mass_kg, ro.radius_m, _dual_width(ro))[0]
+    roller_tilt = disc_inertia(ro.mass_kg, ro.radius_m, dual_width(ro))[0]
     out = {
         "pin translation (chain, 2 sqrt(k/m))": 2 * math.sqrt(t.pin_stiffness_npm / t.mass_kg),
         "shoe pitch (pins at +-p/2)": 2 * math.sqrt(2 * t.pin_stiffness_npm * (0.5 * t.pitch_m) ** 2 / t.inertia_kgm2[1]),
