@@ -12,22 +12,18 @@ random road has a relative standard error of roughly 1 / sqrt(2 B T) for a respo
 from __future__ import annotations
 
 import argparse
-import datetime
-import subprocess
 import sys
 from pathlib import Path
-
-import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
+from results_log import append_results  # noqa: E402
 from study.config.loader import load_run_scenario  # noqa: E402
 from study.metrics.indices import ResponseSettings, compute_responses  # noqa: E402
 
 BASE = REPO / "scenarios" / "paper" / "road_base.yaml"
 INDICES = ("y1_driver_av_mps2", "y2_driver_awz_mps2", "y3_travel_rms_m", "y4_gunner_av_mps2")
-
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -62,13 +58,8 @@ def main(argv=None) -> int:
         lines.append(f"| {d:g} | " + " | ".join(cells) + " |")
     print("\n".join(lines))
     if args.append:
-        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO, capture_output=True,
-                                text=True).stdout.strip()
-        with open(REPO / "benchmarks" / "RESULTS.md", "a") as f:
-            f.write(f"\n## road_duration.py, {datetime.date.today()} commit {commit}\n\n"
-                    + "\n".join(lines) + "\n")
+        append_results("road_duration.py", "\n".join(lines))
     return 0
-
 
 if __name__ == "__main__":
     raise SystemExit(main())

@@ -15,16 +15,15 @@ date and commit.
 from __future__ import annotations
 
 import argparse
-import datetime
 import os
 import resource
-import subprocess
 import sys
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
+from results_log import append_results  # noqa: E402
 from study.config.loader import load_study  # noqa: E402
 from study.doe import make_design, make_test_points  # noqa: E402
 
@@ -71,11 +70,7 @@ def main(argv=None) -> int:
                  f"load average after: {os.getloadavg()}")
     print("\n".join(lines))
     if args.append:
-        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO, capture_output=True,
-                                text=True).stdout.strip()
-        with open(REPO / "benchmarks" / "RESULTS.md", "a") as f:
-            f.write(f"\n## study_time.py, {datetime.date.today()} commit {commit}\n\n"
-                    + "\n".join(f"- {line}" for line in lines) + "\n")
+        append_results("study_time.py", "\n".join(f"- {line}" for line in lines))
     return 0
 
 
