@@ -40,6 +40,11 @@ CHANNELS = (
     + ["sprocket_torque_left_nm", "sprocket_torque_right_nm", "hull_lateral_m", "track_slip"])
 
 
+#: pavement meshed beyond each track's outer edge [m]: room for the lateral drift of a run (up to
+#: 0.67 m measured on rough roads above 45 km/h with the steering-priority controller)
+PAVEMENT_MARGIN_M = 1.5
+
+
 class _Stop(Exception):
     """Raised inside the run to end it with an outcome (never leaves :func:`simulate`)."""
 
@@ -102,7 +107,7 @@ class _Run:
         self.drive_time = float(sc.drive_time_s) if hasattr(sc, "drive_time_s") else float(sc.duration_s)
         target = sc.speed_kmh / 3.6
         terrain = build_terrain(sc.terrain, max_dx_m=0.5 * spec.track.pitch_m,
-                                road_width_m=spec.track.gauge_m + spec.track.width_m + 1.5)
+                                road_width_m=spec.track.gauge_m + spec.track.width_m + 2 * PAVEMENT_MARGIN_M)
         self.terrain = terrain
         x_hi = min(float(terrain.length_m) + 0.0, target * self.drive_time + 20.0)
         x_range = (-10.0, max(x_hi, 15.0))
@@ -256,6 +261,12 @@ class _Run:
         shoes = self.probe.shoe_positions()  # (2, N, 3)
         if not np.all(np.isfinite(shoes)):
             raise _Stop("failed", f"divergence: non-finite shoe state at t = {self.t_drive:.3f} s ({self.phase})")
+        edge = float(np.max(np.abs(shoes[..., 1]))) + 0.5 * self.sc.vehicle.track.width_m
+        if edge > 0.5 * self.terrain.road_width_m:
+            drift = pos[1] - getattr(self, "y0", 0.0)
+            raise _Stop("failed", f"left the pavement: a shoe's outer edge at |y| = {edge:.2f} m, the mesh ends at "
+                                  f"{0.5 * self.terrain.road_width_m:.2f} m (hull drift {drift:+.2f} m) at "
+                                  f"t = {self.t_drive:.3f} s")
         # lowest ground within two pad radii ahead/behind: a pad pressed on a wall edge is not "in" the wall
         dx = 2.0 * self.probe.pad_radius
         ground = np.minimum.reduce([self.terrain.height(shoes[..., 0] + d, shoes[..., 1]) for d in (-dx, 0.0, dx)])

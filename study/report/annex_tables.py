@@ -44,6 +44,11 @@ BUILT_IN_ASSUMPTIONS = (
     ("Wall second-stage formula", "H = (l - (h_g + r) tan a) sin a + r (1 - cos a)", "reconstructed",
      "l: CoM to sprocket axle horizontally, h_g: CoM above the sprocket axle, r: sprocket radius, "
      "a: trim angle; the paper's formula (22) is lost"),
+    ("Driver at the power limit", "the speed controller keeps the left/right torque difference of its yaw "
+     "and lane correction and lowers the common torque when the engine power is reached (steering "
+     "priority): a power-limited run loses speed, not its line", "assumed",
+     "runs above about 45 km/h on the roughest roads are power-limited (1.1 MW) and end 1-10 % below "
+     "their target speed; the tables show the target speed"),
     ("Integration step and the seat indices", "velocity Verlet at h = 1/3000 s gives y1, y2 and y4 about 7 % "
      "below their step-converged values; y3 within 1 %", "numerical",
      "class C road, 30 km/h, y1 = 0.451 / 0.474 / 0.490 / 0.501 m/s² at h = 1/2000, 1/3000, 1/4000, "

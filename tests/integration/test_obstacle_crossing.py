@@ -1,8 +1,10 @@
 """Obstacle crossings of the full model at 6 km/h (slow: about 100 s wall each; `pytest -m slow`).
 
 The paper (section 5): a 2.70 m trench passes, 2.75 m fails; a 0.9 m wall passes, 1.0 m fails.
-Measured with this model: the wall cases match; the trench limit lies between 2.90 and 3.00 m.
-Beyond the limit the run must come back as ``not_passed`` with a reason, not as an error.
+Measured with this model (obstacle 7 m ahead, scenarios/checks): the wall limit lies between 0.975
+and 1.00 m (between the stage-1 and stage-2 formulas, 0.97 and 1.21 m), the trench limit between
+2.95 and 3.00 m (static method 2.68 m). Beyond the limit the run must come back as ``not_passed``
+with a reason, not as an error, and a study holding such runs finishes.
 """
 from __future__ import annotations
 
@@ -25,13 +27,45 @@ def _crossing(name: str, **terrain):
 
 
 @pytest.mark.parametrize("name, size, outcome", [
-    ("trench_2p7_6kmh", {"width_m": 2.7}, "completed"),
+    ("trench_2p7_6kmh", {"width_m": 2.9}, "completed"),
     ("trench_2p7_6kmh", {"width_m": 3.0}, "not_passed"),
-    ("wall_0p9_6kmh", {"height_m": 0.9}, "completed"),
-    ("wall_0p9_6kmh", {"height_m": 1.1}, "not_passed"),
+    ("wall_0p9_6kmh", {"height_m": 0.95}, "completed"),
+    ("wall_0p9_6kmh", {"height_m": 1.0}, "not_passed"),
 ])
 def test_crossing_outcome(name, size, outcome):
     result = _crossing(name, **size)
     assert result.outcome == outcome, result.reason
     if outcome == "not_passed":
         assert "stuck" in result.reason or "tipped" in result.reason
+
+
+STUDY = """kind: study
+name: beyond_the_limits
+study_type: {kind}
+base: {base}
+variables:
+  - {{name: {var}, path: terrain.{var}, min: {low}, max: {high}, levels: 2}}
+design: {{method: grid}}
+responses: [y5_shock_peak_mps2]
+"""
+
+
+@pytest.mark.parametrize("kind, base, var, low, high", [
+    ("trench", "trench_2p7_6kmh.yaml", "width_m", 2.7, 3.25),   # 0.3 m beyond the simulated limit
+    ("wall", "wall_0p9_6kmh.yaml", "height_m", 0.9, 1.2),       # 0.2 m beyond it
+])
+def test_a_study_with_an_impassable_obstacle_finishes(tmp_path, kind, base, var, low, high):
+    import csv
+
+    from study.config.loader import load_study
+    from study.execution.runner import run_study
+
+    path = tmp_path / "study.yaml"
+    path.write_text(STUDY.format(kind=kind, base=REPO / "scenarios" / "checks" / base, var=var, low=low, high=high))
+    summary = run_study(load_study(path), tmp_path / "out", executor="processes", jobs=2, progress=False)
+    with open(tmp_path / "out" / "table.csv", newline="") as f:
+        rows = {float(row[var]): row for row in csv.DictReader(f)}
+    assert rows[low]["outcome"] == "completed", rows[low]["reason"]
+    assert rows[high]["outcome"] == "not_passed", summary.text()
+    assert "stuck" in rows[high]["reason"] or "tipped" in rows[high]["reason"]
+    assert float(rows[high]["y5_shock_peak_mps2"]) > 0.0  # the shock on the way is kept

@@ -71,3 +71,16 @@ def test_controller_limits_and_signs(spec):
     c = SpeedController(spec.drive, spec.sprocket_pitch_radius_m, target_mps=5.0)
     tl, tr = c.update(0.0, 5.0, 0.01, 0.0, (1.0, 1.0))  # heading left: more torque on the left
     assert tl > tr
+
+
+def test_steering_keeps_priority_at_the_power_limit(spec):
+    """At full power the left/right difference the yaw loop asks for is kept; the common part gives."""
+    d = spec.drive
+    omega = 15.0 / spec.sprocket_pitch_radius_m
+    free = SpeedController(d, spec.sprocket_pitch_radius_m, target_mps=5.0)
+    tl0, tr0 = free.update(0.0, 5.0, 0.02, 0.0, (1.0, 1.0))  # no power limit at 1 rad/s
+    c = SpeedController(d, spec.sprocket_pitch_radius_m, target_mps=30.0)
+    tl, tr = c.update(0.0, 15.0, 0.02, 0.0, (omega, omega))  # far below the target: power-limited
+    assert (tl + tr) * omega == pytest.approx(d.engine_power_w, rel=1e-9)
+    assert tl - tr == pytest.approx(tl0 - tr0, rel=1e-9)
+    assert tl - tr > 0.0
