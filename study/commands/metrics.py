@@ -23,6 +23,8 @@ from study.metrics.indices import (comfort_class, evaluation_window, first_irreg
 from study.metrics.weighting import check_sample_rate
 
 CREST_FACTOR_LIMIT = 9.0
+#: seats of a simulated timeseries (study.simulate.CHANNELS)
+SEATS = ("driver", "gunner")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -31,10 +33,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true",
                         help="print a JSON object instead of a table")
     parser.add_argument("--time-col", default="time_s", help="time column, s (default: time_s)")
-    parser.add_argument("--ax-col", default="ax_mps2", help="x acceleration column, m/s^2")
-    parser.add_argument("--ay-col", default="ay_mps2", help="y acceleration column, m/s^2")
-    parser.add_argument("--az-col", default="az_mps2",
-                        help="z (vertical) acceleration column, m/s^2")
+    parser.add_argument("--seat", choices=SEATS,
+                        help="read the seat's columns of a simulated timeseries.csv (<seat>_ax_mps2, "
+                             "<seat>_ay_mps2, <seat>_az_mps2); default: ax_mps2, ay_mps2, az_mps2")
+    parser.add_argument("--ax-col", help="x acceleration column, m/s^2 (overrides --seat)")
+    parser.add_argument("--ay-col", help="y acceleration column, m/s^2 (overrides --seat)")
+    parser.add_argument("--az-col", help="z (vertical) acceleration column, m/s^2 (overrides --seat)")
     parser.add_argument("--start-s", type=float, default=0.0,
                         help="start of the evaluation window in the file's time, s (default 0); "
                              "earlier samples only warm the filters up")
@@ -43,7 +47,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     """Compute and print the indices of ``args.file``; 0 on success, InputError on bad input."""
     path = args.file
-    names = [args.time_col, args.ax_col, args.ay_col, args.az_col]
+    prefix = f"{args.seat}_" if args.seat else ""
+    ax, ay, az = (given or f"{prefix}{axis}_mps2" for given, axis in
+                  ((args.ax_col, "ax"), (args.ay_col, "ay"), (args.az_col, "az")))
+    names = [args.time_col, ax, ay, az]
     table = _read_columns(path, names)
     columns = table.columns
     time = columns[args.time_col]
@@ -52,8 +59,7 @@ def run(args: argparse.Namespace) -> int:
         window = evaluation_window(time, args.start_s)
     except ValueError as error:
         raise InputError(Problem(path, 0, 0, "--start-s", str(error))) from None
-    seat = seat_indices(columns[args.ax_col], columns[args.ay_col], columns[args.az_col], fs,
-                        window)
+    seat = seat_indices(columns[ax], columns[ay], columns[az], fs, window)
     report = {
         "file": str(path),
         "sample_rate_hz": fs,

@@ -80,6 +80,22 @@ def test_other_column_names(tmp_path, capsys):
     assert json.loads(capsys.readouterr().out)["awz_mps2"] > 1.0
 
 
+def test_seat_columns_of_a_simulated_timeseries(tmp_path, capsys):
+    """``--seat driver`` reads driver_a?_mps2 (simulate's timeseries.csv); an explicit column wins."""
+    acc = accelerometer()
+    columns = {"time_s": acc["time_s"]}
+    for seat, gain in (("driver", 1.0), ("gunner", 0.5)):
+        columns.update({f"{seat}_{k}": gain * v for k, v in acc.items() if k != "time_s"})
+    path = write_csv(tmp_path / "timeseries.csv", columns)
+    values = {}
+    for seat in ("driver", "gunner"):
+        assert metrics.run(parse(path, "--json", "--seat", seat)) == 0
+        values[seat] = json.loads(capsys.readouterr().out)["awz_mps2"]
+    assert values["gunner"] == pytest.approx(0.5 * values["driver"], rel=1e-6)
+    assert metrics.run(parse(path, "--json", "--seat", "gunner", "--az-col", "driver_az_mps2")) == 0
+    assert json.loads(capsys.readouterr().out)["awz_mps2"] == pytest.approx(values["driver"], rel=1e-9)
+
+
 def test_missing_file(tmp_path):
     problem = problem_of(parse(tmp_path / "nothing.csv"))
     assert problem.path.endswith("nothing.csv") and "cannot read" in problem.message
