@@ -25,6 +25,7 @@ from study.metrics.indices import ResponseSettings, compute_responses  # noqa: E
 BASE = REPO / "scenarios" / "paper" / "road_base.yaml"
 INDICES = ("y1_driver_av_mps2", "y2_driver_awz_mps2", "y3_travel_rms_m", "y4_gunner_av_mps2")
 
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--speed", type=float, default=30.0, help="speed [km/h]")
@@ -60,6 +61,7 @@ def main(argv=None) -> int:
     if args.append:
         append_results("road_duration.py", "\n".join(lines))
     return 0
+
 
 if __name__ == "__main__":
     raise SystemExit(main())

@@ -41,7 +41,7 @@ CHANNELS = (
 
 
 #: pavement meshed beyond each track's outer edge [m]: room for the lateral drift of a run (up to
-#: 0.67 m measured on rough roads above 45 km/h with the steering-priority controller)
+#: 1.34 m measured on rough roads above 45 km/h with the steering-priority controller)
 PAVEMENT_MARGIN_M = 1.5
 
 
@@ -84,6 +84,7 @@ class _Run:
         self.progress = progress
         self.log = log
         self.outcome, self.reason = "completed", ""
+        self.x0 = self.y0 = 0.0  # start of driving (world x, y of the hull CoM), set when driving starts
         self.t_drive = 0.0
         self.rows: list[list[float]] = []
         self.model = None
@@ -104,7 +105,7 @@ class _Run:
 
         sc, spec, sol = self.sc, self.sc.vehicle, self.sc.solver
         t0 = time.perf_counter()
-        self.drive_time = float(sc.drive_time_s) if hasattr(sc, "drive_time_s") else float(sc.duration_s)
+        self.drive_time = float(sc.drive_time_s)
         target = sc.speed_kmh / 3.6
         terrain = build_terrain(sc.terrain, max_dx_m=0.5 * spec.track.pitch_m,
                                 road_width_m=spec.track.gauge_m + spec.track.width_m + 2 * PAVEMENT_MARGIN_M)
@@ -263,7 +264,7 @@ class _Run:
             raise _Stop("failed", f"divergence: non-finite shoe state at t = {self.t_drive:.3f} s ({self.phase})")
         edge = float(np.max(np.abs(shoes[..., 1]))) + 0.5 * self.sc.vehicle.track.width_m
         if edge > 0.5 * self.terrain.road_width_m:
-            drift = pos[1] - getattr(self, "y0", 0.0)
+            drift = pos[1] - self.y0
             raise _Stop("failed", f"left the pavement: a shoe's outer edge at |y| = {edge:.2f} m, the mesh ends at "
                                   f"{0.5 * self.terrain.road_width_m:.2f} m (hull drift {drift:+.2f} m) at "
                                   f"t = {self.t_drive:.3f} s")

@@ -16,7 +16,7 @@ from study.config.loader import load_vehicle
 from study.errors import InputError, Problem
 
 VERIFY_SPEED_KMH = 6.0
-#: Crossing layout of the verification runs [m]: obstacle 12 m ahead, 22 m driven.
+#: Crossing layout of the verification runs [m]: obstacle 7 m ahead, 17 m driven, 40 m of road.
 OBSTACLE_AT_M, DRIVE_M, ROAD_M = 7.0, 17.0, 40.0
 
 
@@ -55,33 +55,27 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _verify(spec, result, tolerance_m):
-    from study.simulate import simulate
-
-    with tempfile.TemporaryDirectory(prefix="passability-settled-") as settled:  # the runs share one settled state
-        return _bracket(spec, result, tolerance_m, simulate, settled)
-
-
-def _bracket(spec, result, tolerance_m, simulate, settled):
     from study.config.scenario import RunScenario
     from study.passability import verify_limit
+    from study.simulate import simulate
 
-    def passes(terrain):
-        scenario = RunScenario(vehicle=spec, terrain=terrain, speed_kmh=VERIFY_SPEED_KMH, distance_m=DRIVE_M,
-                               name="passability")
-        outcome = simulate(scenario, settled_dir=settled).outcome
-        return outcome == "completed"
+    log = lambda m: print(m, file=sys.stderr)  # noqa: E731
+    with tempfile.TemporaryDirectory(prefix="passability-settled-") as settled:  # the runs share one settled state
+        def passes(terrain):
+            scenario = RunScenario(vehicle=spec, terrain=terrain, speed_kmh=VERIFY_SPEED_KMH, distance_m=DRIVE_M,
+                                   name="passability")
+            return simulate(scenario, settled_dir=settled).outcome == "completed"
 
-    static = result["trench"]["static_method_m"]
-    print(f"trench, static method {static:.2f} m: bracketing by simulation at {VERIFY_SPEED_KMH} km/h", file=sys.stderr)
-    trench = verify_limit(lambda w: passes({"type": "trench", "width_m": w, "position_m": OBSTACLE_AT_M,
-                                            "length_m": ROAD_M}),
-                          static - 0.3, static + 0.3, tolerance_m, log=lambda m: print(m, file=sys.stderr))
-    s1, s2 = result["wall"]["stage1_m"], result["wall"]["stage2_m"]
-    print(f"wall, stages {s1:.2f} / {s2:.2f} m: bracketing by simulation", file=sys.stderr)
-    wall = verify_limit(lambda h: passes({"type": "wall", "height_m": h, "position_m": OBSTACLE_AT_M,
-                                          "length_m": ROAD_M}),
-                        max(0.1, min(s1, s2) - 0.3), max(s1, s2) + 0.2, tolerance_m,
-                        log=lambda m: print(m, file=sys.stderr))
+        static = result["trench"]["static_method_m"]
+        log(f"trench, static method {static:.2f} m: bracketing by simulation at {VERIFY_SPEED_KMH} km/h")
+        trench = verify_limit(lambda w: passes({"type": "trench", "width_m": w, "position_m": OBSTACLE_AT_M,
+                                                "length_m": ROAD_M}),
+                              static - 0.3, static + 0.3, tolerance_m, log=log)
+        s1, s2 = result["wall"]["stage1_m"], result["wall"]["stage2_m"]
+        log(f"wall, stages {s1:.2f} / {s2:.2f} m: bracketing by simulation")
+        wall = verify_limit(lambda h: passes({"type": "wall", "height_m": h, "position_m": OBSTACLE_AT_M,
+                                              "length_m": ROAD_M}),
+                            max(0.1, min(s1, s2) - 0.3), max(s1, s2) + 0.2, tolerance_m, log=log)
     return trench, wall
 
 

@@ -69,10 +69,10 @@ class SpeedController:
         if power(common_nm) <= d.engine_power_w:
             return torques(common_nm)
         wl, wr = omegas
-        if wl + wr > 0.0:  # usual case, both sides driving within their torque limit: power linear in c
+        if wl > 0.0 and wr > 0.0:  # usual case, both sides driving within their torque limit: power linear in c
             c = (d.engine_power_w - 0.5 * diff_nm * (wr - wl)) / (wl + wr)
             t = torques(c)
-            if all(0.0 < tq < d.max_sprocket_torque_nm for tq in t) and all(w > 0.0 for w in omegas):
+            if all(0.0 < tq < d.max_sprocket_torque_nm for tq in t):
                 return t
         # power(c) is continuous and non-decreasing in c (sprockets turning forward): bisect for the
         # common torque that uses exactly the engine power; at c = lo one side brakes, no driving power

@@ -1,7 +1,8 @@
 """Explicit step limit estimate: h * omega for the stiffest elements per inertia.
 
-RK44 needs h * omega < ~2.8 (4 force evaluations per step); velocity Verlet h * omega < 2 (one
-evaluation per step, so about 2.9x more step per evaluation). Estimates are single-element
+RK44 needs h * omega < ~2.8 (4 force evaluations per step); velocity Verlet h * omega < 2 in theory
+(one evaluation per step), but on this model it diverged at h omega_max = 1.83 of the linearised
+model (below). Estimates are single-element
 frequencies omega = sqrt(k_eff / m) with the coupling factor of the element's neighbours (a chain
 element between two springs: 2 sqrt(k/m); a body between two bushings: sqrt(2 k / m)); regularised
 friction acts like a damper mu F_N / v_reg, limited by h d / m (RK44: < 2.8, velocity Verlet: < 4).
@@ -31,10 +32,6 @@ import numpy as np
 from study.config.vehicle import VehicleSpec
 from study.vehicle.geometry import arm_offset_m
 from study.vehicle.inertia import crank_inertia, disc_inertia, dual_width
-
-#: h * omega_max below which the integrator is stable (undamped oscillator)
-STABILITY_LIMIT = {"rk44": 2.8, "velocity_verlet": 2.0}
-
 
 def step_limits(spec: VehicleSpec, h: float, arm_tilt_inertia_scale: float = 1.0) -> dict[str, float]:
     """h * omega (or h * d / m) per element type [-], largest first (single-element estimates)."""

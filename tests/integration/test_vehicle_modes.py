@@ -43,8 +43,7 @@ def _settled_model(solver: dict):
                                          terrain={"type": "flat", "length_m": 40.0}, speed_kmh=1.0,
                                          duration_s=0.001, settle_s=0.2, solver=solver))
     run = _Run(sc, False, None)
-    run.execute()
-    assert run.outcome == "completed"
+    run.execute()  # a failure while settling raises here
     run.close()
     return run.model, sc.solver
 

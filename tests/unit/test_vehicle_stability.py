@@ -13,11 +13,15 @@ from study.vehicle.stability import step_limits
 REFERENCE = Path(__file__).resolve().parents[2] / "scenarios" / "vehicles" / "reference.yaml"
 
 
-def test_default_step_is_inside_the_rk44_limit():
+def test_single_element_estimates_at_the_default_step():
+    """The estimates put the swing arms on top, as the linearised model does (test_vehicle_modes.py),
+    inside velocity Verlet's bound of 2; six times the step would be beyond even RK44's 2.8."""
     spec = VehicleSpec.model_validate(YAML(typ="safe").load(REFERENCE.read_text()))
     limits = step_limits(spec, SolverSettings().step_size_s)
-    assert max(limits.values()) < 2.0
-    assert max(step_limits(spec, 2e-3).values()) > 2.8  # 4x the step would diverge
+    top = next(iter(limits))
+    assert top.startswith("arm"), top
+    assert limits[top] < 2.0
+    assert max(step_limits(spec, 2e-3).values()) > 2.8
 
 
 def test_angles_iso8855():
