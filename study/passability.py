@@ -123,11 +123,13 @@ def passability(spec: VehicleSpec, ground_friction: float = 0.9) -> dict:
 
 
 def verify_limit(passes: Callable[[float], bool], low_m: float, high_m: float, tolerance_m: float = 0.05,
-                 log=print) -> dict:
+                 log=print, max_expansions: int = 2) -> dict:
     """Bracket the largest passable obstacle size by bisection on simulations.
 
     ``passes(size_m)`` runs one crossing and says whether it completed. ``low_m`` must pass and
-    ``high_m`` must fail (both are simulated first, so a wrong bracket is reported, not assumed).
+    ``high_m`` must fail (both are simulated first, so a wrong bracket is reported, not assumed);
+    a passing ``high_m`` moves the bracket up by its width, at most ``max_expansions`` times (the
+    formulas are only a guide: the reference vehicle crosses 2.95 m against a static 2.68 m).
     Returns ``{"passed_m", "failed_m", "runs": [(size, passed)], "status"}``: the limit lies
     between passed_m and failed_m, which differ by at most ``tolerance_m``.
     """
@@ -141,9 +143,13 @@ def verify_limit(passes: Callable[[float], bool], low_m: float, high_m: float, t
 
     if not run(low_m):
         return {"passed_m": None, "failed_m": low_m, "runs": runs, "status": "lower bracket does not pass"}
-    if run(high_m):
-        return {"passed_m": high_m, "failed_m": None, "runs": runs, "status": "upper bracket passes"}
     lo, hi = low_m, high_m
+    for _ in range(max_expansions + 1):
+        if not run(hi):
+            break
+        lo, hi = hi, hi + (high_m - low_m)
+    else:
+        return {"passed_m": lo, "failed_m": None, "runs": runs, "status": "upper bracket passes"}
     while hi - lo > tolerance_m:
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if run(mid) else (lo, mid)

@@ -56,7 +56,16 @@ def test_bisection_brackets_the_limit_within_tolerance(limit):
 
 def test_bisection_reports_a_wrong_bracket():
     assert verify_limit(lambda w: False, 2.4, 3.0, log=lambda m: None)["status"] == "lower bracket does not pass"
-    assert verify_limit(lambda w: True, 2.4, 3.0, log=lambda m: None)["status"] == "upper bracket passes"
+    passing = verify_limit(lambda w: True, 2.4, 3.0, log=lambda m: None)
+    assert passing["status"] == "upper bracket passes" and passing["passed_m"] == pytest.approx(4.2)
+    assert [size for size, _ in passing["runs"]] == [2.4, 3.0, 3.6, 4.2]  # two expansions, then it stops
+
+
+def test_a_passing_upper_bracket_is_moved_up():
+    result = verify_limit(lambda w: w <= 3.3, 2.4, 3.0, tolerance_m=0.05, log=lambda m: None)
+    assert result["status"] == "bracketed"
+    assert result["passed_m"] <= 3.3 < result["failed_m"] and result["failed_m"] - result["passed_m"] <= 0.05
+    assert [size for size, _ in result["runs"]][:3] == [2.4, 3.0, 3.6]
 
 
 def test_command_json(capsys):
