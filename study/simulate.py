@@ -7,7 +7,8 @@ motion) and driven for the scenario's driving time under the speed controller. T
 cover the driving phase only: ``time_s`` starts at 0 when driving starts (``settle_s`` is in the
 summary). Failures end the run early with the timeseries truncated there: ``failed`` for
 divergence, a solver error or pad penetration beyond the limit (the model is no longer valid);
-``not_passed`` for stuck (hung on an obstacle, no traction) or tipped.
+``not_passed`` for stuck (hung on an obstacle, no traction), tipped, or a hull that hit a trench's
+far wall below its edge; a not_passed reason ends with where the vehicle is held (:mod:`study.crossing`).
 
 Channel conventions: ``x_m`` hull CoM distance driven since the start of driving; ``speed_mps``
 hull CoM velocity along the hull x axis; seat and CoM accelerations are kinematic (gravity
@@ -90,7 +91,8 @@ class _Run:
         self.model = None
         self.bar = None
         self.static = None
-        self.stats = {"max_penetration_m": 0.0, "max_shoe_lateral_offset_m": 0.0, "simulated_time_s": 0.0}
+        self.stats = {"max_penetration_m": 0.0, "max_shoe_lateral_offset_m": 0.0, "simulated_time_s": 0.0,
+                      "far_wall_track_depth_m": 0.0}
 
     def say(self, msg: str) -> None:
         log = self.log if self.log is not None else _LOG
@@ -281,16 +283,40 @@ class _Run:
         limit = math.radians(sol.tip_limit_deg)
         if abs(roll) > limit or abs(pitch) > limit:
             raise _Stop("not_passed", f"tipped: roll {math.degrees(roll):.0f} deg, pitch {math.degrees(pitch):.0f} deg "
-                                      f"at t = {self.t_drive:.3f} s")
+                                      f"at t = {self.t_drive:.3f} s" + self._where(shoes, pos, rot))
         if self.phase == "drive":
+            from study.crossing import far_wall_track_depth
+
+            self.stats["far_wall_track_depth_m"] = max(self.stats["far_wall_track_depth_m"], far_wall_track_depth(
+                self.terrain.faces, shoes, self.probe.pad_radius))
+            self._check_far_wall(pos, rot, shoes)
             if speed < sol.stuck_speed_fraction * self.target:
                 self.slow_since = ts if self.slow_since is None else self.slow_since
                 if ts - self.slow_since >= sol.stuck_time_s:
                     raise _Stop("not_passed", f"stuck: speed below {sol.stuck_speed_fraction:.0%} of the target "
                                               f"for {sol.stuck_time_s:g} s at t = {self.t_drive:.3f} s, "
-                                              f"x = {pos[0] - self.x0:.2f} m")
+                                              f"x = {pos[0] - self.x0:.2f} m" + self._where(shoes, pos, rot))
             else:
                 self.slow_since = None
+
+    def _check_far_wall(self, pos, rot, shoes) -> None:
+        """A hull that hits a trench's far wall below its edge ends the run (see :func:`study.crossing.far_wall_strike`)."""
+        from study.crossing import far_wall_strike, hull_outline_xz
+
+        strike = far_wall_strike(self.terrain.faces, pos, rot, hull_outline_xz(self.sc.vehicle.hull))
+        if strike is not None:
+            face, depth, part = strike
+            raise _Stop("not_passed", f"{part} fell into the trench and hit the far wall: hull {depth:.2f} m below its "
+                                      f"edge (x = {face.x_m:.2f} m) at t = {self.t_drive:.3f} s, "
+                                      f"x = {pos[0] - self.x0:.2f} m" + self._where(shoes, pos, rot))
+
+    def _where(self, shoes, pos, rot) -> str:
+        """'; ' and where the vehicle is held against the obstacle (see :mod:`study.crossing`), or ''."""
+        from study.crossing import hull_outline_xz, stop_diagnosis
+
+        text = stop_diagnosis(self.terrain.faces, self.terrain.obstacle, shoes, self.probe.pad_radius, pos, rot,
+                              hull_outline_xz(self.sc.vehicle.hull))
+        return f"; {text}" if text else ""
 
     def _sample(self, pos, vel, rot, roll, pitch, speed, omegas, tl, tr) -> None:
         p, m = self.probe, self.model
@@ -330,6 +356,8 @@ class _Run:
             "sample_rate_hz": 1.0 / (self.sample_every * sol.step_size_s) if hasattr(self, "sample_every") else None,
             "max_penetration_m": self.stats["max_penetration_m"],
             "max_shoe_lateral_offset_m": self.stats["max_shoe_lateral_offset_m"],
+            # deepest point below a trench's far edge at which the track pressed on its wall (0: none)
+            "far_wall_track_depth_m": self.stats["far_wall_track_depth_m"],
         }
         if self.static is not None:
             summary["static"] = self.static
