@@ -129,7 +129,8 @@ def verify_limit(passes: Callable[[float], bool], low_m: float, high_m: float, t
     ``passes(size_m)`` runs one crossing and says whether it completed. ``low_m`` must pass and
     ``high_m`` must fail (both are simulated first, so a wrong bracket is reported, not assumed);
     a passing ``high_m`` moves the bracket up by its width, at most ``max_expansions`` times (the
-    formulas are only a guide: the reference vehicle crosses 2.95 m against a static 2.68 m).
+    formulas are only a guide: with the nose of model 0.2.0 the reference vehicle crossed 2.95 m against
+    a static 2.68 m, benchmarks/RESULTS.md).
     Returns ``{"passed_m", "failed_m", "runs": [(size, passed)], "status"}``: the limit lies
     between passed_m and failed_m, which differ by at most ``tolerance_m``.
     """

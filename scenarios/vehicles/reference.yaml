@@ -5,8 +5,9 @@
 name: reference
 description: >-
   Paper's 40-45 t high-speed tracked vehicle reconstructed from its surviving numbers: idler axle
-  0.74 m above ground, design dynamic travel 0.36 m, static trench width 2.68 m, six dual road
-  wheels a side on torsion bars, rear sprocket, front idler, three support rollers; 231 bodies.
+  0.74 m above ground, design dynamic travel 0.36 m, static trench width 2.68 m set by the idler
+  (the paper's 2.75 m trench fails at the front), six dual road wheels a side on torsion bars, rear
+  sprocket, front idler, three support rollers; 231 bodies.
 hull:
   mass_kg: 32000.0               # [assumed] sprung mass so that the vehicle weighs about 42 t
   inertia_kgm2: [32000.0, 118000.0, 135000.0]  # [assumed] ~ m (b^2+h^2)/12 etc. for a 6.8 x 3.4 x 1.5 m box
@@ -38,7 +39,7 @@ road_wheels:
   x_m: [1.98, 1.2, 0.42, -0.36, -1.14, -1.92]  # [assumed] 0.78 m spacing, centred on the CoM
   z_m: -0.65                     # [assumed] static axle height (0.40 m above ground)
 sprocket:
-  x_m: -2.6731                   # [derived] vehicle CoM -> sprocket axle = 2.68 m (static trench method, paper)
+  x_m: -2.8411                   # [derived] vehicle CoM -> sprocket axle 2.83 m, behind the idler's 2.68 m (below)
   z_m: -0.42                     # [assumed] axle 0.62 m above ground
   teeth: 14                      # [assumed] gives pitch radius 0.300 m with the 0.1335 m pitch
   mass_kg: 420.0                 # [assumed]
@@ -50,7 +51,8 @@ idler:
   mass_kg: 300.0                 # [assumed]
   disc_width_m: 0.14             # [assumed]
   gap_m: 0.08                    # [assumed]
-  x_m: 2.95                      # [assumed] nominal; loop closure moves it (about 2.9-3.1 m)
+  x_m: 2.782                     # [derived] nominal; after loop closure vehicle CoM -> idler axle = 2.68 m (static
+                                 # trench method, paper; the front limits: the paper's 2.75 m trench fails at the front)
   z_m: -0.30                     # [paper] axle 0.74 m above ground (design CoM height 1.04 m)
   tensioner_stiffness_npm: 3.0e6 # [assumed]
   tensioner_preload_n: 60000.0   # [assumed] ~60 kN for a 40 t vehicle (feasibility notes)

@@ -1,10 +1,10 @@
 """Obstacle crossings of the full model at 6 km/h (slow: about 100 s wall each; `pytest -m slow`).
 
 The paper (section 5): a 2.70 m trench passes, 2.75 m fails; a 0.9 m wall passes, 1.0 m fails.
-Measured with this model (obstacle 7 m ahead, scenarios/checks): the wall limit lies between 0.975
-and 1.00 m (between the stage-1 and stage-2 formulas, 0.97 and 1.21 m), the trench limit between
-2.95 and 3.00 m (static method 2.68 m). Beyond the limit the run must come back as ``not_passed``
-with a reason, not as an error, and a study holding such runs finishes.
+Measured with this model (obstacle 7 m ahead, scenarios/checks): the trench limit between 2.75 and
+2.775 m (static method 2.68 m, set by the idler), the wall limit between 0.95 and 0.9625 m (stage-1
+and stage-2 formulas 0.97 and 1.28 m). Beyond the limit the run must come back as ``not_passed``
+with a reason saying where the vehicle is held, not as an error, and a study holding such runs finishes.
 """
 from __future__ import annotations
 
@@ -27,8 +27,8 @@ def _crossing(name: str, **terrain):
 
 
 @pytest.mark.parametrize("name, size, outcome", [
-    ("trench_2p7_6kmh", {"width_m": 2.9}, "completed"),
-    ("trench_2p7_6kmh", {"width_m": 3.0}, "not_passed"),
+    ("trench_2p7_6kmh", {"width_m": 2.75}, "completed"),
+    ("trench_2p7_6kmh", {"width_m": 2.8}, "not_passed"),
     ("wall_0p9_6kmh", {"height_m": 0.95}, "completed"),
     ("wall_0p9_6kmh", {"height_m": 1.0}, "not_passed"),
 ])
@@ -36,7 +36,8 @@ def test_crossing_outcome(name, size, outcome):
     result = _crossing(name, **size)
     assert result.outcome == outcome, result.reason
     if outcome == "not_passed":
-        assert "stuck" in result.reason or "tipped" in result.reason
+        held = result.reason.partition("; ")[2]   # where the vehicle is held (study.crossing)
+        assert ("trench" if "width_m" in size else "wall") in held, result.reason
 
 
 STUDY = """kind: study
@@ -51,7 +52,7 @@ responses: [y5_shock_peak_mps2]
 
 
 @pytest.mark.parametrize("kind, base, var, low, high", [
-    ("trench", "trench_2p7_6kmh.yaml", "width_m", 2.7, 3.25),   # 0.3 m beyond the simulated limit
+    ("trench", "trench_2p7_6kmh.yaml", "width_m", 2.7, 3.1),    # 0.3 m beyond the simulated limit
     ("wall", "wall_0p9_6kmh.yaml", "height_m", 0.9, 1.2),       # 0.2 m beyond it
 ])
 def test_a_study_with_an_impassable_obstacle_finishes(tmp_path, kind, base, var, low, high):
@@ -67,5 +68,5 @@ def test_a_study_with_an_impassable_obstacle_finishes(tmp_path, kind, base, var,
         rows = {float(row[var]): row for row in csv.DictReader(f)}
     assert rows[low]["outcome"] == "completed", rows[low]["reason"]
     assert rows[high]["outcome"] == "not_passed", summary.text()
-    assert "stuck" in rows[high]["reason"] or "tipped" in rows[high]["reason"]
+    assert any(word in rows[high]["reason"] for word in ("stuck", "tipped", "fell into the trench"))
     assert float(rows[high]["y5_shock_peak_mps2"]) > 0.0  # the shock on the way is kept

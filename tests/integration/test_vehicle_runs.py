@@ -27,8 +27,13 @@ def test_static_equilibrium(settled):
     assert settled.outcome == "completed", settled.reason
     st = settled.summary["static"]
     assert st["ground_reaction_over_weight"] == pytest.approx(1.0, abs=0.02)
-    assert st["wheel_load_sum_over_weight"] == pytest.approx(1.0, abs=0.02)
-    spec = scenario(speed_kmh=1.0, duration_s=0.01).vehicle.suspension
+    # the wheels carry the weight except what the track puts on the ground itself: the bottom run's
+    # shoes (their weight, less the lift of the inclined runs' tension at its ends), at most the whole
+    # track; measured 0.977 (model 0.3.0) and 0.983 (0.2.0, sprocket and idler 0.17 m further forward)
+    vehicle = scenario(speed_kmh=1.0, duration_s=0.01).vehicle
+    track_weight = 2 * vehicle.track.shoes * vehicle.track.mass_kg / vehicle.total_mass_kg
+    assert 0.0 < st["ground_reaction_over_weight"] - st["wheel_load_sum_over_weight"] < track_weight
+    spec = vehicle.suspension
     bump = -np.degrees(np.arcsin(np.sin(np.radians(spec.static_arm_angle_deg)) - spec.design_travel_m / spec.arm_length_m))
     angles = np.asarray(st["arm_angles_deg"])
     assert np.all(angles < spec.installation_angle_deg) and np.all(angles > -bump)
