@@ -9,8 +9,8 @@ and the hull pose when it declares a run stuck or tipped, and appends the text t
 Thresholds (geometric, not tuned): a shoe is *down in* a depression when its pad surface is more than
 :data:`DROP_M` below the lower rim; the hull *rests on* an edge when its lower outline is within
 :data:`HULL_TOUCH_M` of the edge (the hull contact spheres' penetration is millimetres); the track
-is *at* a face when a shoe's pin line is within :data:`AT_FACE_M` before it (pad radius plus
-the pad sphere's reach onto the face).
+is *at* a face when a shoe's centre is within the pad radius plus :data:`AT_FACE_M` before it (a
+shoe tilted against the face holds its centre up to about a pitch from it).
 """
 from __future__ import annotations
 
@@ -22,7 +22,7 @@ from study.terrain.obstacles import ObstacleInfo, VerticalFace
 DROP_M = 0.05
 #: hull outline this close to an edge counts as resting on it [m]
 HULL_TOUCH_M = 0.05
-#: pin line this close before a rising face counts as pressed against it [m]
+#: shoe centre this close (beyond the pad radius) before a rising face counts as pressed against it [m]
 AT_FACE_M = 0.15
 
 
@@ -79,8 +79,9 @@ def far_wall_strike(faces: tuple[VerticalFace, ...], hull_pos_m: np.ndarray, hul
 def far_wall_track_depth(faces: tuple[VerticalFace, ...], shoes_m: np.ndarray, pad_radius_m: float) -> float:
     """How far below its edge the track presses on a depression's far wall [m] (0 when it does not).
 
-    A shoe whose pin line is within ``pad_radius_m`` + :data:`AT_FACE_M` before a trench's far face and
-    below its top is on the face; the depth is the edge height minus the lowest such pin line.
+    A shoe whose centre (on its pin line) is within ``pad_radius_m`` + :data:`AT_FACE_M` before a
+    trench's far face and below its top is on the face; the depth is the edge height minus the lowest
+    such shoe centre.
     """
     shoes = np.asarray(shoes_m, float).reshape(-1, 3)
     depth = 0.0
