@@ -13,6 +13,7 @@ from study.report.tables import Cell, Column, Table, cell, label_of, quantity_co
 PAPER_PASSABILITY = {
     ("trench", "static_method_m"): 2.68, ("trench", "kuhner_m"): 2.76, ("trench", "simulated_limit_m"): 2.70,
     ("wall", "stage1_m"): 0.9, ("wall", "stage2_m"): 1.09, ("wall", "simulated_limit_m"): 0.9,
+    ("trench", "failed_m"): 2.75, ("wall", "failed_m"): 1.0,
 }
 PASSABILITY_LABELS = {
     ("trench", "static_method_m"): "Trench width, static method (min. CoM-to-axle distance)",
@@ -21,6 +22,8 @@ PASSABILITY_LABELS = {
     ("wall", "stage1_m"): "Wall height, first stage (idler axle, track slip)",
     ("wall", "stage2_m"): "Wall height, second stage (trim angle)",
     ("wall", "simulated_limit_m"): "Wall height, largest passed in simulation",
+    ("trench", "failed_m"): "Trench width, smallest failed in simulation",
+    ("wall", "failed_m"): "Wall height, smallest failed in simulation",
 }
 #: Terrain types (study.config.terrain) of obstacle cases, shown in Table 13 rather than 11 and 12.
 OBSTACLE_TERRAINS = ("platform", "trench", "wall", "trapezoid", "half_round", "obstacle")
@@ -84,7 +87,13 @@ def passability_tables(data: StudyData) -> list[Table]:
                "climbing stages, and the limits found by simulation at 6 km/h, beside the paper's values.",
                cols, study=data.name)
     for group in ("trench", "wall"):
-        for key, value in (p.get(group) or {}).items():
+        values = dict(p.get(group) or {})
+        verification = values.pop("verification", None)  # passability --verify: the bracket and its runs
+        if isinstance(verification, dict):
+            values["failed_m"] = verification.get("failed_m")
+            runs = ", ".join(f"{size:.3f} m {'passes' if ok else 'fails'}" for size, ok in verification.get("runs", []))
+            t8.footnotes.append((f"{group} search", f"{verification.get('status', '')}: {runs}"))
+        for key, value in values.items():
             label = PASSABILITY_LABELS.get((group, key), f"{group}: {label_of(key)}")
             shown = cell(value, cols[1]) if value is not None else Cell(None, "— (not simulated)")
             t8.add_row([cell(label, cols[0]), shown, cell(PAPER_PASSABILITY.get((group, key)), cols[2])])

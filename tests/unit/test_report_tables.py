@@ -95,3 +95,18 @@ def test_csv_has_keys_values_and_footnotes(tmp_path):
     text = write_csv(table, tmp_path / "t.csv").read_text().splitlines()
     assert text[0].split(",")[0] == "width_m" and len(text) == 1 + 8 + 3
     assert text[-1].startswith("# c: point 58")
+
+
+def test_table_8_shows_the_verification_bracket_and_its_runs():
+    from types import SimpleNamespace
+
+    verification = {"passed_m": 2.755, "failed_m": 2.793, "runs": [[2.38, True], [2.98, False], [2.755, True],
+                                                                  [2.793, False]], "status": "bracketed"}
+    p = {"trench": {"static_method_m": 2.68, "simulated_limit_m": 2.755, "verification": verification},
+         "wall": {"stage1_m": 0.967, "simulated_limit_m": None}}
+    t8 = annex_tables.passability_tables(SimpleNamespace(passability=p, name="s"))[-1]
+    rows = {r[0].text: (r[1].value, r[2].value) for r in t8.rows}
+    assert rows["Trench width, smallest failed in simulation"] == (2.793, 2.75)   # paper: 2.75 m fails
+    assert rows["Trench width, largest passed in simulation"] == (2.755, 2.70)
+    assert all(not isinstance(value, dict) for value, _ in rows.values())        # nothing raw reaches Excel
+    assert ("trench search", "bracketed: 2.380 m passes, 2.980 m fails, 2.755 m passes, 2.793 m fails") in t8.footnotes
