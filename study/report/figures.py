@@ -193,7 +193,8 @@ def threshold_figure(data: StudyData) -> Figure | None:
         svg = _svg(fig, key, title)
     return Figure(key, f"{title}, {data.name}",
                   f"{what} from the fitted surrogates; open triangles up: limit not reached up to the top of the "
-                  "studied speed range (plotted at that speed); error bars: uncertainty band where computed.",
+                  "studied speed range (plotted at that speed); vertical bars: the uncertainty band where computed (an "
+                  "ensemble band need not hold the estimate).",
                   svg, data.name)
 
 
@@ -206,10 +207,13 @@ def _speed_curve(ax, points: list[tuple], style: dict, label: str) -> None:
     if within:
         xs, ys, lo, hi = zip(*sorted(within))
         ax.plot(xs, ys, "-o", ms=3, label=label, **style)
-        band = [(x, y, y - l, h - y) for x, y, l, h in zip(xs, ys, lo, hi) if l is not None and h is not None]
+        # the band as drawn bars from its low to its high end: an ensemble's band need not hold the
+        # estimate itself (fold models fitted on fewer points may all cross elsewhere)
+        band = [(x, l, h) for x, l, h in zip(xs, lo, hi) if l is not None and h is not None]
         if band:
-            bx, by, bl, bh = zip(*band)
-            ax.errorbar(bx, by, yerr=[bl, bh], fmt="none", color=style["color"], capsize=2, lw=0.8)
+            bx, bl, bh = zip(*band)
+            ax.vlines(bx, bl, bh, color=style["color"], lw=0.8)
+            ax.plot(bx + bx, bl + bh, "_", ms=5, color=style["color"])
     if above:
         xs, ys = zip(*sorted(above))
         ax.plot(xs, ys, "^", mfc="none", ms=7, color=style["color"], label=None if within else label)

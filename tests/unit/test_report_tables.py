@@ -110,3 +110,20 @@ def test_table_8_shows_the_verification_bracket_and_its_runs():
     assert rows["Trench width, largest passed in simulation"] == (2.755, 2.70)
     assert all(not isinstance(value, dict) for value, _ in rows.values())        # nothing raw reaches Excel
     assert ("trench search", "bracketed: 2.380 m passes, 2.980 m fails, 2.755 m passes, 2.793 m fails") in t8.footnotes
+
+
+def test_threshold_figure_draws_a_band_that_does_not_hold_the_estimate():
+    # the trench study's 2.6 m row: the fold models (the band) all cross below the full model's estimate
+    from types import SimpleNamespace
+
+    from study.report.figures import threshold_figure
+
+    rows = [{"width_m": 2.5, "speed_kmh": None, "status": "below_studied_range", "limit": 25.0},
+            {"width_m": 2.6, "speed_kmh": 10.66, "status": "within_range", "limit": 25.0,
+             "speed_low_kmh": 7.2, "speed_high_kmh": 8.128},
+            {"width_m": 2.7, "speed_kmh": 12.0, "status": "within_range", "limit": 25.0,
+             "speed_low_kmh": 9.0, "speed_high_kmh": 14.0}]
+    data = SimpleNamespace(name="trench", meta={}, thresholds={"kind": "obstacle", "size_name": "width_m",
+                                                                "limit_mps2": 25.0, "rows": rows})
+    figure = threshold_figure(data)
+    assert figure is not None and "<svg" in figure.svg
