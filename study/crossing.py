@@ -16,7 +16,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from study.config.vehicle import Hull
 from study.terrain.obstacles import ObstacleInfo, VerticalFace
+from study.vehicle.geometry import hull_contact_spheres
 
 #: pad surface this far below a rim counts as down in the depression [m]
 DROP_M = 0.05
@@ -26,12 +28,13 @@ HULL_TOUCH_M = 0.05
 AT_FACE_M = 0.15
 
 
-def hull_outline_xz(hull) -> np.ndarray:
-    """The hull's lower outline in the hull frame, (3, 2) [m], from a :class:`HullSpec`: the lowest points
-    of its contact spheres (see ``VehicleBuilder.hull``) at the belly's rear end, the glacis foot and the nose."""
-    r = hull.contact_sphere_radius_m
-    return np.array([[-0.5 * hull.length_m + r, hull.belly_z_m], [hull.glacis_bottom_x_m, hull.belly_z_m],
-                     [0.5 * hull.length_m - r, hull.nose_top_z_m - r]])
+def hull_outline_xz(hull: Hull) -> np.ndarray:
+    """The hull's lower outline in the hull frame, (K, 2) [m], x increasing: the lowest points of the
+    contact spheres the model gives the hull (:func:`study.vehicle.geometry.hull_contact_spheres`),
+    belly from the rear to the glacis foot, then up the glacis to the nose."""
+    centres = hull_contact_spheres(hull)
+    xs = np.unique(centres[:, 0])
+    return np.array([[x, centres[centres[:, 0] == x, 2].min() - hull.contact_sphere_radius_m] for x in xs])
 
 
 def stop_diagnosis(faces: tuple[VerticalFace, ...], obstacle: ObstacleInfo | None, shoes_m: np.ndarray,
@@ -86,7 +89,7 @@ def far_wall_track_depth(faces: tuple[VerticalFace, ...], shoes_m: np.ndarray, p
     shoes = np.asarray(shoes_m, float).reshape(-1, 3)
     depth = 0.0
     for _, far in _depressions(faces):
-        on = (shoes[:, 0] <= far.x_m) & (shoes[:, 0] >= far.x_m - pad_radius_m - AT_FACE_M)
+        on = _pressed_on(far, shoes, pad_radius_m)
         if np.any(on):
             depth = max(depth, far.z_top_m - float(np.min(shoes[on, 2])))
     return depth
@@ -129,10 +132,15 @@ def _dropped(near, far, shoes, local_x, pad_r, obstacle) -> list[str]:
     return notes
 
 
+def _pressed_on(face: VerticalFace, shoes: np.ndarray, pad_r: float) -> np.ndarray:
+    """Mask (N,) of the shoes whose centre is within ``pad_r`` + :data:`AT_FACE_M` before ``face``, below its top."""
+    x = shoes[:, 0]
+    return (x <= face.x_m) & (x >= face.x_m - pad_r - AT_FACE_M) & (shoes[:, 2] < face.z_top_m)
+
+
 def _at_face(face, shoes, pad_r, obstacle) -> list[str]:
     height = face.z_top_m - face.z_bottom_m
-    before = (shoes[:, 0] <= face.x_m) & (shoes[:, 0] >= face.x_m - pad_r - AT_FACE_M)
-    on_face = before & (shoes[:, 2] < face.z_top_m)
+    on_face = _pressed_on(face, shoes, pad_r)
     if not np.any(on_face):
         return []
     climbed = float(np.max(shoes[on_face, 2])) - face.z_bottom_m
@@ -141,6 +149,7 @@ def _at_face(face, shoes, pad_r, obstacle) -> list[str]:
 
 
 def _hull_on_edges(faces, pos, rot, outline, obstacle) -> list[str]:
+    outline = np.asarray(outline, float)
     wx, wz = _outline_world(pos, rot, outline)
     notes = []
     for face in faces:
@@ -149,8 +158,8 @@ def _hull_on_edges(faces, pos, rot, outline, obstacle) -> list[str]:
         z = float(np.interp(face.x_m, wx, wz))
         gap = z - face.z_top_m
         if gap < HULL_TOUCH_M:
-            segment = int(np.clip(np.searchsorted(wx, face.x_m) - 1, 0, len(wx) - 2))
-            part = "belly" if segment < len(wx) - 2 else "nose"
+            local_z = float(np.interp(face.x_m, wx, outline[:, 1]))
+            part = "belly" if local_z <= float(outline[:, 1].min()) + 1e-9 else "nose"
             edge = f"{_name(face, obstacle)} (x = {face.x_m:.2f} m)"
             notes.append(f"hull {part} on the {edge}" if gap > -HULL_TOUCH_M
                          else f"hull {part} against the face {-gap:.2f} m below the {edge}")

@@ -221,20 +221,8 @@ class _Builder:
         c = self.spec.contact
         r = h.contact_sphere_radius_m
         k, d = self.k_sphere(c.hull_stiffness_npm), max(c.hull_damping_nspm - c.ground_damping_nspm, 0.0)
-        half = 0.5 * h.width_m - r
-        ys = np.linspace(-half, half, max(2, int(round(2 * half / h.contact_sphere_spacing_m)) + 1))
-        x_rear, x_glacis = -0.5 * h.length_m + r, h.glacis_bottom_x_m
-        xs = np.linspace(x_rear, x_glacis, max(2, int(round((x_glacis - x_rear) / h.contact_sphere_spacing_m)) + 1))
-        for x in xs:
-            for y in ys:
-                self.sphere(hull, [x, y, h.belly_z_m + r], r, k, d, HULL)
-        # lower glacis: a straight sloped row from the belly's front edge up to the nose top at the hull front
-        start = np.array([x_glacis, h.belly_z_m + r])
-        end = np.array([0.5 * h.length_m - r, h.nose_top_z_m])
-        count = max(2, int(round(np.linalg.norm(end - start) / h.contact_sphere_spacing_m)) + 1)
-        for x, z in np.linspace(start, end, count)[1:]:
-            for y in ys:
-                self.sphere(hull, [x, y, z], r, k, d, HULL)
+        for centre in geometry.hull_contact_spheres(h):
+            self.sphere(hull, centre, r, k, d, HULL)
         return hull
 
     def side(self, hull: Body, sign: float) -> Side:

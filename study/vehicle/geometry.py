@@ -15,7 +15,7 @@ import numpy as np
 from scipy.optimize import brentq
 from scipy.spatial import ConvexHull
 
-from study.config.vehicle import VehicleSpec
+from study.config.vehicle import Hull, VehicleSpec
 
 
 @dataclass(frozen=True)
@@ -183,3 +183,19 @@ def static_trench_width(spec: VehicleSpec, geo: SideGeometry) -> float:
     """Static trench method: min horizontal distance CoM -> sprocket axle, CoM -> idler axle [m]."""
     xc = vehicle_com_x(spec, geo)
     return min(abs(xc - geo.sprocket[0]), abs(geo.idler_x - xc))
+
+
+def hull_contact_spheres(hull: Hull) -> np.ndarray:
+    """Centres of the hull's contact spheres in the hull frame, (N, 3) [m] (radius
+    ``hull.contact_sphere_radius_m``): a grid under the belly from the rear to the glacis foot, then a
+    sloped row per lateral position up the lower glacis to the nose top at the hull front."""
+    r = hull.contact_sphere_radius_m
+    half = 0.5 * hull.width_m - r
+    ys = np.linspace(-half, half, max(2, int(round(2 * half / hull.contact_sphere_spacing_m)) + 1))
+    x_rear, x_glacis = -0.5 * hull.length_m + r, hull.glacis_bottom_x_m
+    xs = np.linspace(x_rear, x_glacis, max(2, int(round((x_glacis - x_rear) / hull.contact_sphere_spacing_m)) + 1))
+    start = np.array([x_glacis, hull.belly_z_m + r])
+    end = np.array([0.5 * hull.length_m - r, hull.nose_top_z_m])
+    count = max(2, int(round(np.linalg.norm(end - start) / hull.contact_sphere_spacing_m)) + 1)
+    section = [(x, hull.belly_z_m + r) for x in xs] + [tuple(p) for p in np.linspace(start, end, count)[1:]]
+    return np.array([[x, y, z] for x, z in section for y in ys])

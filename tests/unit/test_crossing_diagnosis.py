@@ -1,4 +1,6 @@
 """Where a stopped crossing is held: the geometric diagnosis appended to a not_passed reason."""
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -108,12 +110,20 @@ def test_a_level_hull_over_the_far_edge_and_a_wall_face_are_no_strikes():
     assert far_wall_strike(WALL_FACES, np.array([4.0, 0.0, 0.75]), LEVEL, OUTLINE) is None
 
 
-def test_the_outline_is_the_lowest_points_of_the_hull_spheres():
-    from types import SimpleNamespace
+def test_the_outline_follows_the_lowest_points_of_the_model_s_hull_spheres():
+    from study.config.loader import load_vehicle
+    from study.vehicle.geometry import hull_contact_spheres
 
-    hull = SimpleNamespace(length_m=6.8, belly_z_m=-0.58, glacis_bottom_x_m=2.25, nose_top_z_m=0.25,
-                           contact_sphere_radius_m=0.1)
-    np.testing.assert_allclose(hull_outline_xz(hull), [[-3.3, -0.58], [2.25, -0.58], [3.3, 0.15]], atol=1e-12)
+    hull = load_vehicle(Path(__file__).resolve().parents[2] / "scenarios" / "vehicles" / "reference.yaml").hull
+    centres, r = hull_contact_spheres(hull), hull.contact_sphere_radius_m
+    outline = hull_outline_xz(hull)
+    assert np.all(np.diff(outline[:, 0]) > 0)
+    # every sphere's bottom lies on the outline (the same section at every lateral position)
+    np.testing.assert_allclose(np.interp(centres[:, 0], *outline.T), centres[:, 2] - r, atol=1e-12)
+    # the ends: belly rear at the hull's rear plus a radius, nose top at the front minus a radius
+    assert outline[0].tolist() == pytest.approx([-0.5 * hull.length_m + r, hull.belly_z_m])
+    assert outline[-1].tolist() == pytest.approx([0.5 * hull.length_m - r, hull.nose_top_z_m - r])
+    assert hull.glacis_bottom_x_m in outline[:, 0]
 
 
 def test_track_depth_on_the_far_wall_is_the_lowest_pin_line_at_the_face():
