@@ -29,6 +29,7 @@ import time
 import numpy as np
 
 from study import MODEL_VERSION
+from study.crossing import far_wall_strike, far_wall_track_depth, hull_outline_xz, stop_diagnosis
 from study.results import RunResult
 
 _LOG = logging.getLogger(__name__)
@@ -112,6 +113,7 @@ class _Run:
         terrain = build_terrain(sc.terrain, max_dx_m=0.5 * spec.track.pitch_m,
                                 road_width_m=spec.track.gauge_m + spec.track.width_m + 2 * PAVEMENT_MARGIN_M)
         self.terrain = terrain
+        self.hull_outline = hull_outline_xz(spec.hull)  # for the crossing checks and diagnosis
         x_hi = min(float(terrain.length_m) + 0.0, target * self.drive_time + 20.0)
         x_range = (-10.0, max(x_hi, 15.0))
         pts, tris, mu = _crop(terrain.mesh, *x_range)
@@ -285,8 +287,6 @@ class _Run:
             raise _Stop("not_passed", f"tipped: roll {math.degrees(roll):.0f} deg, pitch {math.degrees(pitch):.0f} deg "
                                       f"at t = {self.t_drive:.3f} s" + self._where(shoes, pos, rot))
         if self.phase == "drive":
-            from study.crossing import far_wall_track_depth
-
             self.stats["far_wall_track_depth_m"] = max(self.stats["far_wall_track_depth_m"], far_wall_track_depth(
                 self.terrain.faces, shoes, self.probe.pad_radius))
             self._check_far_wall(pos, rot, shoes)
@@ -301,9 +301,7 @@ class _Run:
 
     def _check_far_wall(self, pos, rot, shoes) -> None:
         """A hull that hits a trench's far wall below its edge ends the run (see :func:`study.crossing.far_wall_strike`)."""
-        from study.crossing import far_wall_strike, hull_outline_xz
-
-        strike = far_wall_strike(self.terrain.faces, pos, rot, hull_outline_xz(self.sc.vehicle.hull))
+        strike = far_wall_strike(self.terrain.faces, pos, rot, self.hull_outline)
         if strike is not None:
             face, depth, part = strike
             raise _Stop("not_passed", f"{part} fell into the trench and hit the far wall: hull {depth:.2f} m below its "
@@ -312,10 +310,8 @@ class _Run:
 
     def _where(self, shoes, pos, rot) -> str:
         """'; ' and where the vehicle is held against the obstacle (see :mod:`study.crossing`), or ''."""
-        from study.crossing import hull_outline_xz, stop_diagnosis
-
         text = stop_diagnosis(self.terrain.faces, self.terrain.obstacle, shoes, self.probe.pad_radius, pos, rot,
-                              hull_outline_xz(self.sc.vehicle.hull))
+                              self.hull_outline)
         return f"; {text}" if text else ""
 
     def _sample(self, pos, vel, rot, roll, pitch, speed, omegas, tl, tr) -> None:
