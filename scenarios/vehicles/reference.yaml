@@ -39,7 +39,7 @@ road_wheels:
   x_m: [1.98, 1.2, 0.42, -0.36, -1.14, -1.92]  # [assumed] 0.78 m spacing, centred on the CoM
   z_m: -0.65                     # [assumed] static axle height (0.40 m above ground)
 sprocket:
-  x_m: -2.8411                   # [derived] vehicle CoM -> sprocket axle 2.83 m, behind the idler's 2.68 m (below)
+  x_m: -2.8411                   # [assumed] moved back with the idler (track loop kept): CoM -> sprocket axle 2.83 m
   z_m: -0.42                     # [assumed] axle 0.62 m above ground
   teeth: 14                      # [assumed] gives pitch radius 0.300 m with the 0.1335 m pitch
   mass_kg: 420.0                 # [assumed]
