@@ -9,9 +9,33 @@ width, road roughness, ...). :func:`threshold_design` finds that curve with few 
    ``numpy.random.default_rng(seed)``; the stratum centres ``(k + 1/2) / n`` are stretched to
    ``k / (n - 1)``, so every variable's min and max are sampled: thresholds at the edge of the range,
    the widest trench or the roughest road, are otherwise extrapolated), evaluated in one call;
-2. a Gaussian-process model of each response (the kernel of :mod:`study.surrogates.kriging`:
-   amplitude x (anisotropic Matern 5/2 + nugget), its bounds and jitter, fitted by maximum
-   likelihood with seeded restarts), on inputs scaled to the unit cube by the variables' ranges;
+2. a Gaussian-process model of each response with a fitted noise term: amplitude x anisotropic
+   squared exponential + one homoscedastic noise variance (``WhiteKernel``, bounds
+   :data:`NOISE_BOUNDS`), all estimated by maximum likelihood with seeded restarts (the amplitude
+   and length-scale bounds and the jitter of :mod:`study.surrogates.kriging`), on inputs scaled to
+   the unit cube by the variables' ranges. No replicates are needed (the simulation is
+   deterministic: a point run again gives the same value; its scatter is from point to point).
+   The threshold is that of the model's **mean**, the latent (noise-free) response, and its band
+   is that of the mean's posterior, not of a new noisy observation: the level set of the latent
+   mean, as in noisy contour finding (Lyu, Binois & Ludkovski 2021, "Evaluating Gaussian process
+   metamodels and sequential designs for noisy level set estimation", Statistics and Computing
+   31, 43). Two transformations make a response's scatter and trend fit that model:
+   the model is of ``ln y`` when every finite value and the limit are positive (a multiplicative
+   scatter, a few % to a factor of 2 on the wall's shock peak, becomes one additive variance, and
+   the threshold is that of the median), and ``along`` enters on a log scale when its range is
+   positive (a response growing as a power of speed is then smooth on one length scale; on a linear
+   speed scale ``ln y`` of the wall's response changes 8 times faster at 3.6 than at 28.8 km/h).
+   On the wall-like test function (Table 10's trend and its scatter of sd 0.30 in ``ln y5``; 16
+   runs, 20 seeds, benchmarks/RESULTS.md 2026-12-17) this model put 82 of 120 thresholds within 5 %
+   of the speed range, the earlier one (Matern 5/2 on ``y``, nugget relative to the amplitude) 40.
+   Tried and left out, each no better there over 60 seeds and worse or slower elsewhere: Matern
+   5/2 instead of the squared exponential (194 of 360 against 213), a log scale for every positive
+   variable, choosing the transformations by likelihood, log-normal priors on length scales or
+   noise (better band coverage on the wall, worse on the trench's step), a length-scale floor at
+   the design's spacing, and the targeted IMSE criterion of Picheny, Ginsbourger, Roustant, Haftka
+   & Kim (2010, "Adaptive designs of experiments for accurate approximation of a target region",
+   Journal of Mechanical Design 132(7) 071008), which weighs the noise in the choice of points
+   (65 of 120 against 82 with EFF, 3 times slower);
 3. then, batch after batch, the candidate of a fixed grid with the highest **expected feasibility
    function (EFF) of EGRA** (Bichon, Eldred, Swiler, Mahadevan & McFarland 2008, "Efficient global
    reliability analysis for nonlinear implicit performance functions", AIAA Journal 46(10)
@@ -39,15 +63,16 @@ Adaptations, each for a reason of this problem:
   optimization"): each chosen point is added with its predicted mean, the posterior is
   re-conditioned with the hyperparameters fixed, and the next point is chosen on it.
 - **Noise** (run-to-run scatter): EFF and the band use the posterior std of the latent response,
-  without the fitted nugget, so that the band can shrink below the scatter.
+  without the fitted noise, so that the band can shrink below the scatter; :meth:`AdaptiveResult.noise`
+  gives the fitted scatter.
 - **Failed runs** (``None`` or NaN) carry no response value; they are kept in the result, and no
   candidate within :data:`FAILED_DISTANCE` of them (nor within :data:`MIN_DISTANCE` of any
   evaluated point) is proposed: failures tend to come in regions, and a design that kept
   proposing points next to a failure would spend its budget there.
 - **Beyond the limit** (``math.inf``, :data:`BEYOND_LIMIT`: e.g. a not_passed obstacle run) is a
   censored observation: it enters the model as ``max(limit, highest finite value) +``
-  :data:`IMPUTE_MARGIN` ``* spread`` (spread: the range of the finite values), a value on the far
-  side of the limit.
+  :data:`IMPUTE_MARGIN` ``* spread`` (spread: the range of the finite values; all in the model's
+  units, of ``ln y`` for a log model), a value on the far side of the limit.
 
 Stopping rule: the threshold band is, at each value of the other variables, the first crossings of
 ``mu + k_sigma * sigma`` (low) and ``mu - k_sigma * sigma`` (high), "not reached in the range"
@@ -75,11 +100,11 @@ import numpy as np
 from scipy.stats import norm
 from sklearn.exceptions import ConvergenceWarning
 from sklearn.gaussian_process import GaussianProcessRegressor
-from sklearn.gaussian_process.kernels import ConstantKernel, Matern, WhiteKernel
+from sklearn.gaussian_process.kernels import RBF, ConstantKernel, WhiteKernel
 
 from study.doe import round_value
 from study.surrogates.data import single_threaded_blas
-from study.surrogates.kriging import AMPLITUDE_BOUNDS, JITTER, LENGTH_SCALE_BOUNDS, NUGGET_BOUNDS
+from study.surrogates.kriging import AMPLITUDE_BOUNDS, JITTER, LENGTH_SCALE_BOUNDS
 from study.thresholds import ABOVE_STUDIED_RANGE, BELOW_STUDIED_RANGE, threshold_speed
 
 #: The value ``evaluate`` returns for a point known to lie beyond the limit without a response value.
@@ -97,6 +122,11 @@ MIN_DISTANCE = 0.02
 FAILED_DISTANCE = 0.1
 #: Censored "beyond the limit" values enter the model this fraction of the response spread beyond the limit.
 IMPUTE_MARGIN = 0.25
+#: Bounds of the fitted noise variance, relative to the variance of the values the model is fitted
+#: on: from a noise-free simulation (1e-8, the floor of study.surrogates.kriging's nugget) to noise as
+#: large as the whole spread; and where the first optimiser start puts it (an sd a tenth of theirs).
+NOISE_BOUNDS = (1e-8, 1.0)
+NOISE_START = 1e-2
 #: Random restarts of the likelihood optimiser beyond the first, per fit.
 RESTARTS = 4
 #: Grid of the other variables: points of a 1-D grid, or of a scrambled Sobol set in 2 and more dimensions.
@@ -153,6 +183,12 @@ class AdaptiveResult:
     history: list[dict] = field(default_factory=list)
     stop_reason: str = "budget"
     models: dict = field(default_factory=dict, repr=False)
+
+    def noise(self) -> dict[str, dict]:
+        """Per modelled response, the fitted scatter of one value about the mean: ``{"log": True,
+        "sd": ...}`` for a model of ``ln y`` (sd of ``ln y``: 0.1 is about 10 % scatter), ``{"log":
+        False, "sd": ...}`` (in the response's unit) otherwise."""
+        return {response: {"log": model.log_response, "sd": model.noise_sd} for response, model in self.models.items()}
 
     @property
     def fixed_names(self) -> list[str]:
@@ -279,32 +315,77 @@ def threshold_design(evaluate: Evaluate, variables: Mapping[str, tuple[float, fl
     return result
 
 
+def threshold_model(points: Sequence[Point], values: Sequence, variables: Mapping[str, tuple[float, float]],
+                    limit: float | Mapping[str, float], along: str, seed: int = 0,
+                    k_sigma: float = K_SIGMA) -> AdaptiveResult:
+    """The models, thresholds and bands of evaluations chosen elsewhere (a grid, a Latin
+    hypercube): what :func:`threshold_design` would end with on these ``points`` and ``values``
+    (its conventions for both), all in batch 0 and no history."""
+    bounds = _check_variables(variables, along)
+    limits = dict(limit) if isinstance(limit, Mapping) else {SINGLE_RESPONSE: float(limit)}
+    result = AdaptiveResult(bounds, along, {k: float(v) for k, v in limits.items()}, float(k_sigma))
+    values = list(values)
+    _evaluate_batch(lambda pts: values, [{name: float(p[name]) for name in bounds} for p in points], 0, result,
+                    isinstance(limit, Mapping))
+    result.models = _fit_models(result, seed)
+    return result
+
+
 # -- internals -----------------------------------------------------------------------------------
 
 class _ResponseModel:
-    """A Gaussian process of one response on unit-cube inputs: ``margin(X) -> (mean - limit, latent std)``."""
+    """A Gaussian process of one response on unit-cube inputs: ``margin(X) -> (mean - limit, latent std)``.
 
-    def __init__(self, X: np.ndarray, y: np.ndarray, limit: float, seed: int):
-        self.X, self.t, self.limit_t = X, y, limit
+    ``y``: the response values, :data:`BEYOND_LIMIT` for censored ones. The model is of ``ln y``
+    when every finite value and the limit are positive (``log_response``), of ``y`` otherwise; the
+    columns ``log_columns`` (``(index, min, max)`` of a variable with a positive range) enter on a
+    log scale, stretched back to [0, 1]. ``noise_sd``: the fitted scatter of one value about the
+    mean, in the model's units (of ``ln y``: about the relative scatter)."""
+
+    def __init__(self, X: np.ndarray, y: np.ndarray, limit: float, seed: int,
+                 log_columns: Sequence[tuple[int, float, float]] = ()):
+        beyond = y == BEYOND_LIMIT
+        finite = y[~beyond]
+        self.log_response = limit > 0 and bool(np.all(finite > 0))
+        t = np.log(np.where(beyond, 1.0, y)) if self.log_response else np.where(beyond, 0.0, y)
+        self.limit_t = math.log(limit) if self.log_response else limit
+        if beyond.any():
+            finite_t = t[~beyond]
+            spread = float(np.ptp(finite_t)) if len(finite_t) >= 2 else 0.0
+            top = max(self.limit_t, float(finite_t.max())) if len(finite_t) else self.limit_t
+            t[beyond] = top + IMPUTE_MARGIN * (spread or abs(self.limit_t) or 1.0)
+        self.X, self.t, self.log_columns = X, t, tuple(log_columns)
         self.offset = float(np.mean(self.t))
         self.scale = float(np.std(self.t)) or 1.0
         d = X.shape[1]
-        kernel = ConstantKernel(1.0, AMPLITUDE_BOUNDS) * (
-            Matern(length_scale=np.full(d, 0.5), length_scale_bounds=LENGTH_SCALE_BOUNDS, nu=2.5)
-            + WhiteKernel(noise_level=1e-6, noise_level_bounds=NUGGET_BOUNDS))
+        kernel = (ConstantKernel(1.0, AMPLITUDE_BOUNDS)
+                  * RBF(length_scale=np.full(d, 0.5), length_scale_bounds=LENGTH_SCALE_BOUNDS)
+                  + WhiteKernel(noise_level=NOISE_START, noise_level_bounds=NOISE_BOUNDS))
         self.gp = GaussianProcessRegressor(kernel=kernel, alpha=JITTER, normalize_y=False,
                                            n_restarts_optimizer=RESTARTS, random_state=seed)
         with warnings.catch_warnings(), single_threaded_blas():
             warnings.simplefilter("ignore", ConvergenceWarning)
-            self.gp.fit(X, (self.t - self.offset) / self.scale)
-        k = self.gp.kernel_
-        self.noise_variance = float(k.k1.constant_value * k.k2.k2.noise_level)
+            self.gp.fit(self._inputs(X), (self.t - self.offset) / self.scale)
+        self.noise_variance = float(self.gp.kernel_.k2.noise_level)  # of the normalised response
+
+    @property
+    def noise_sd(self) -> float:
+        return self.scale * math.sqrt(self.noise_variance)
+
+    def _inputs(self, X: np.ndarray) -> np.ndarray:
+        """Unit-cube points as the Gaussian process sees them: ``log_columns`` on a log scale."""
+        if not self.log_columns:
+            return X
+        Z = np.array(X, dtype=float)
+        for j, lo, hi in self.log_columns:
+            Z[:, j] = np.log((lo + Z[:, j] * (hi - lo)) / lo) / math.log(hi / lo)
+        return Z
 
     def margin(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Mean ``(n,)`` of the response minus the limit and the latent std ``(n,)``
+        """Mean ``(n,)`` of the (transformed) response minus the limit and the latent std ``(n,)``
         at unit-cube points ``X (n, d)``: positive margins lie beyond the limit."""
         with single_threaded_blas():
-            mean, std = self.gp.predict(X, return_std=True)
+            mean, std = self.gp.predict(self._inputs(X), return_std=True)
         latent = np.sqrt(np.maximum(std ** 2 - self.noise_variance, 1e-18))
         return self.offset + self.scale * mean - self.limit_t, self.scale * latent
 
@@ -315,7 +396,7 @@ class _ResponseModel:
         believer.X, believer.t = np.vstack([self.X, X_new]), np.concatenate([self.t, margin + self.limit_t])
         believer.gp = GaussianProcessRegressor(kernel=self.gp.kernel_, alpha=JITTER, normalize_y=False, optimizer=None)
         with single_threaded_blas():
-            believer.gp.fit(believer.X, (believer.t - self.offset) / self.scale)
+            believer.gp.fit(self._inputs(believer.X), (believer.t - self.offset) / self.scale)
         return believer
 
 
@@ -458,28 +539,20 @@ def _choose(grid: _CandidateGrid, state: _GridState, models: dict, result: Adapt
 def _fit_models(result: AdaptiveResult, seed: int) -> dict[str, _ResponseModel]:
     """A model per response with enough distinct finite (or censored) values; others are left out."""
     names = list(result.variables)
+    lo, hi = result.variables[result.along]
+    log_columns = [(names.index(result.along), lo, hi)] if lo > 0 else []
     models = {}
     for response, limit in result.limits.items():
-        X, y, beyond = [], [], []
+        X, y = [], []
         for point, value in zip(result.points, result.values):
             v = _response_value(value, response)
-            if v is None:
-                continue
-            X.append([point[n] for n in names])
-            y.append(v)
-            beyond.append(v == BEYOND_LIMIT)
+            if v is not None:
+                X.append([point[n] for n in names])
+                y.append(v)
         y_arr = np.array(y, dtype=float)
-        beyond_arr = np.array(beyond, dtype=bool)
-        finite = y_arr[~beyond_arr]
-        if len(y_arr) < MIN_FIT_POINTS:
+        if len(y_arr) < MIN_FIT_POINTS or len(set(y_arr.tolist())) < 2:
             continue
-        if beyond_arr.any():
-            spread = float(np.ptp(finite)) if len(finite) >= 2 else abs(limit) or 1.0
-            top = max(limit, float(finite.max())) if len(finite) else limit
-            y_arr[beyond_arr] = top + IMPUTE_MARGIN * (spread or abs(limit) or 1.0)
-        if np.ptp(y_arr) == 0.0:
-            continue
-        models[response] = _ResponseModel(_to_unit(result.variables, np.array(X)), y_arr, limit, seed)
+        models[response] = _ResponseModel(_to_unit(result.variables, np.array(X)), y_arr, limit, seed, log_columns)
     return models
 
 

@@ -9,9 +9,10 @@ study interrupted and run again replays the finished batches from the cache and 
 next points.
 
 ``adaptive.json`` (:data:`ADAPTIVE_JSON`, written with the tables) records the points in the order
-chosen with their batch, outcome and run key, the design's history and stop reason, and, for two
-variables, the threshold curve with its band (and the thresholds at the other variable's levels
-when it has ``levels``), in the units of the variables' names.
+chosen with their batch, outcome and run key, the design's history and stop reason, the fitted
+scatter of each response (``noise``: the sd of ``ln y`` or of ``y``, :meth:`AdaptiveResult.noise`),
+and, for two variables, the threshold curve with its band (and the thresholds at the other
+variable's levels when it has ``levels``), in the units of the variables' names.
 """
 from __future__ import annotations
 
@@ -30,8 +31,9 @@ DEFAULT_BATCH = 2
 DEFAULT_TOLERANCE = 0.05
 #: Values of the other variable on the threshold curve of adaptive.json.
 CURVE_POINTS = 41
-METHOD = ("Gaussian process with EGRA's expected feasibility (Bichon et al. 2008), composite for several "
-          "responses (Bichon et al. 2011), batches by Kriging believer (Ginsbourger et al. 2010)")
+METHOD = ("Gaussian process with a fitted noise variance, of ln y for positive responses, threshold and band of "
+          "the latent mean (noisy level set, Lyu et al. 2021); EGRA's expected feasibility (Bichon et al. 2008), "
+          "composite for several responses (Bichon et al. 2011), batches by Kriging believer (Ginsbourger et al. 2010)")
 
 
 def design_arguments(study: StudyFile) -> dict:
@@ -74,7 +76,7 @@ def adaptive_document(study: StudyFile, design: AdaptiveResult, keys: list[str],
     document = {"method": METHOD, "along": design.along, "limits": design.limits, "k_sigma": design.k_sigma,
                 "budget": study.design.budget, "batch": study.design.batch or DEFAULT_BATCH,
                 "initial": design.batches.count(0), "seed": study.design.seed, "stop_reason": design.stop_reason,
-                "points": points, "history": design.history}
+                "points": points, "history": design.history, "noise": design.noise()}
     if len(design.fixed_names) == 1:
         other = design.fixed_names[0]
         document["curve"] = design.curve(CURVE_POINTS)

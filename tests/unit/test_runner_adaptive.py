@@ -34,7 +34,9 @@ def adaptive_study(budget: int = 12, initial: int = 6, batch: int = 2, test_coun
         variables=[{"name": "width_m", "path": "terrain.width_m", "min": 2.0, "max": 2.6, "levels": 3},
                    {"name": "speed_kmh", "path": "speed_kmh", "min": 10.0, "max": 30.0}],
         design={"method": "adaptive", "budget": budget, "initial": initial, "batch": batch, "seed": 0,
-                "tolerance": 0.001},  # no early stop: every test sees the whole budget
+                # no early stop: every test sees the whole budget (the fake peak is linear in ln speed and
+                # ln width, which the log model pins to a band of 0.003 km/h after 10 runs)
+                "tolerance": 1e-6},
         test_points={"count": test_count, "seed": 7}, responses=["y5_shock_peak_mps2"],
         thresholds={"y5_shock_peak_mps2": LIMIT}, report={"evaluation_start_s": 0.2})
     return fake.FakeStudy(study, fake.make_vehicle())
@@ -94,6 +96,9 @@ def test_an_adaptive_study_runs_its_batches_and_writes_the_curve(tmp_path, count
         (p["width_m"], p["speed_kmh"]) for p in document["points"]]  # the table is in the order chosen
     assert [r["run_key"] for r in rows] == [p["run_key"] for p in document["points"]]
     assert document["stop_reason"] == "budget" and document["limits"] == {"y5_shock_peak_mps2": LIMIT}
+    # the fake peak is a sampled sine's largest value: scatter far below 1 % (its sd of ln y5)
+    assert document["noise"]["y5_shock_peak_mps2"]["log"] is True
+    assert document["noise"]["y5_shock_peak_mps2"]["sd"] < 0.01
     for level in document["levels"]:  # widths 2.0, 2.3, 2.6
         assert level["threshold"] == pytest.approx(50.0 / level["width_m"], abs=PEAK_TOLERANCE_KMH)
         assert level["low"] <= level["threshold"] <= level["high"]
