@@ -3,15 +3,18 @@
 Usage: python benchmarks/barrier.py [--speed 28.8] [--height 1.6] [--append]
 
 The vehicle starts 7 m before a wall (default 1.6 m: well above the 1.28 m second stage, nothing
-climbs it) at the paper's top wall speed. Prints the run's outcome and reason, the impact speed
-(hull CoM forward speed at the onset of the impact, i.e. the highest speed in the 0.3 s before the
-peak deceleration), the rebound speed (most negative forward speed after it), their ratio (the
-whole-vehicle restitution), the peak hull deceleration (hull CoM forward acceleration from the
-speed signal, raw and 30 Hz low-passed as the shock index is), and where the kinetic energy went:
-the vehicle's translational kinetic energy at impact and at the rebound peak (total mass x speed^2
-/ 2; wheel and track rotation left out) and the work the drive did over that interval (tractive
-force ~ sprocket torques / pitch radius times hull speed: an estimate, slip neglected). What is
-neither returned nor still stored at the rebound peak was dissipated by the contacts and dampers.
+climbs it) at the paper's top wall speed. Prints the run's outcome and reason; the impact speed
+(forward speed at the onset of the impact: the last sample before the deceleration passes a tenth of
+its peak), the rebound speed (most negative forward speed after it) and their ratio, for the whole
+vehicle (its centre of mass, every body's momentum over the total mass: the whole-vehicle
+restitution) and for the hull alone (which rebounds further while the running gear, a quarter of
+the mass on compliant bushings, still moves against it); the peak hull deceleration (raw and 30 Hz
+low-passed as the shock index is); and where the kinetic energy went: the vehicle's translational
+kinetic energy at impact and at the rebound peak (total mass x centre-of-mass speed^2 / 2; the
+bodies' motion relative to the centre of mass left out) and the work the drive did over that
+interval (tractive force ~ sprocket torques / pitch radius times speed: an estimate, slip
+neglected). What is neither returned nor still stored at the rebound peak was dissipated by the
+contacts and dampers.
 ``--append`` records the figures in RESULTS.md.
 """
 from __future__ import annotations
@@ -35,27 +38,56 @@ from results_log import append_results  # noqa: E402
 REFERENCE = Path(__file__).resolve().parents[1] / "scenarios" / "vehicles" / "reference.yaml"
 
 
-def barrier_figures(ts: dict, spec: VehicleSpec) -> dict:
-    """Impact/rebound figures of a barrier run's timeseries (see the module docstring)."""
-    t, v = ts["time_s"], ts["speed_mps"]
-    fs = 1.0 / float(np.median(np.diff(t)))
+def impact(t: np.ndarray, v: np.ndarray) -> dict:
+    """The impact in a forward-speed signal ``v`` (n,) [m/s] at times ``t`` (n,) [s].
+
+    Onset: the last sample before the deceleration passes a tenth of its peak (within 0.3 s before
+    the peak). Rebound peak: the most negative speed after it. Separation: the wall's pull ends: after
+    the largest forward acceleration within as long after the rebound peak as the onset was before it
+    (the unloading of a spring-damper is the shorter half of its contact), the first sample at which
+    the forward acceleration is below a tenth of the peak deceleration. Exudyn's penalty contact F = k d + c d' has no
+    clip at zero: while the penetration d returns to 0 the damper pulls (F < 0), so the speed peaks
+    during contact above the speed the body leaves with; a coefficient of restitution is the speed at
+    separation over the impact speed (``restitution``), the peak gives ``peak_ratio`` (above it).
+    """
     ax = np.gradient(v, t)
-    ax30 = shock_filtered(ax, fs)
     i_peak = int(np.argmin(ax))
+    a_peak = float(-ax[i_peak])
     before = (t >= t[i_peak] - 0.3) & (t <= t[i_peak])
-    onset = np.flatnonzero(before & (ax < -0.1 * float(-ax[i_peak])))  # deceleration above a tenth of its peak
+    onset = np.flatnonzero(before & (ax < -0.1 * a_peak))
     i_imp = max(int(onset[0]) - 1, 0)
     after = np.arange(len(t)) > i_imp
-    i_reb = int(np.flatnonzero(after)[np.argmin(v[after])])
-    v_imp, v_reb = float(v[i_imp]), float(v[i_reb])
+    i_min = int(np.flatnonzero(after)[np.argmin(v[after])])
+    i_pull = i_min + int(np.argmax(ax[i_min:i_min + (i_min - i_imp) + 1]))
+    released = np.flatnonzero((np.arange(len(t)) > i_pull) & (ax <= 0.1 * a_peak))
+    i_sep = int(released[0]) if len(released) else len(t) - 1
+    v_imp, v_min, v_sep = float(v[i_imp]), float(v[i_min]), float(v[i_sep])
+    ratio = (lambda u: -u / v_imp if v_imp > 0 else float("nan"))
+    return {"i_impact": i_imp, "i_separation": i_sep, "impact_speed_mps": v_imp, "impact_t_s": float(t[i_imp]),
+            "rebound_peak_mps": v_min, "rebound_peak_t_s": float(t[i_min]), "peak_ratio": ratio(v_min),
+            "separation_speed_mps": v_sep, "separation_t_s": float(t[i_sep]), "restitution": ratio(v_sep),
+            "acceleration": ax}
+
+
+def barrier_figures(ts: dict, spec: VehicleSpec) -> dict:
+    """Impact/rebound figures of a barrier run's timeseries (see the module docstring): the whole
+    vehicle's (centre-of-mass speed ``vehicle_speed_mps``: its restitution and kinetic energies) and,
+    beside them, the hull's (``speed_mps``: its rebound and deceleration, what the crew feel)."""
+    t = ts["time_s"]
+    fs = 1.0 / float(np.median(np.diff(t)))
+    vehicle, hull = impact(t, ts["vehicle_speed_mps"]), impact(t, ts["speed_mps"])
+    ax = hull.pop("acceleration")
+    vehicle.pop("acceleration")
+    v_imp, v_reb = vehicle["impact_speed_mps"], vehicle["separation_speed_mps"]
     mass = spec.total_mass_kg
     force = (ts["sprocket_torque_left_nm"] + ts["sprocket_torque_right_nm"]) / spec.sprocket_pitch_radius_m
-    span = slice(i_imp, i_reb + 1)
+    span = slice(vehicle["i_impact"], vehicle["i_separation"] + 1)
+    v = ts["vehicle_speed_mps"]
     drive_work = float(np.trapezoid(force[span] * v[span], t[span]))
     ke_imp, ke_reb = 0.5 * mass * v_imp ** 2, 0.5 * mass * v_reb ** 2
-    return {"impact_speed_mps": v_imp, "impact_t_s": float(t[i_imp]), "rebound_speed_mps": v_reb,
-            "rebound_t_s": float(t[i_reb]), "restitution": -v_reb / v_imp if v_imp > 0 else float("nan"),
-            "peak_decel_mps2": float(-ax[i_peak]), "peak_decel_30hz_mps2": float(-np.min(ax30)),
+    return {**{k: val for k, val in vehicle.items() if not k.startswith("i_")},
+            "hull": {k: val for k, val in hull.items() if not k.startswith("i_")},
+            "peak_decel_mps2": float(-np.min(ax)), "peak_decel_30hz_mps2": float(-np.min(shock_filtered(ax, fs))),
             "ke_impact_j": ke_imp, "ke_rebound_j": ke_reb, "drive_work_j": drive_work,
             "not_returned_j": ke_imp + drive_work - ke_reb,
             "peak_hull_az_mps2": float(np.max(np.abs(ts["hull_az_mps2"]))),
@@ -80,11 +112,13 @@ def main(argv=None) -> int:
     if r.timeseries:
         f = barrier_figures(r.timeseries, sc.vehicle)
         lines += [
-            f"impact speed {f['impact_speed_mps']:.2f} m/s at t = {f['impact_t_s']:.3f} s; rebound speed "
-            f"{f['rebound_speed_mps']:.2f} m/s at t = {f['rebound_t_s']:.3f} s; ratio {f['restitution']:.3f}",
+            *(f"{name}: impact {g['impact_speed_mps']:.2f} m/s at t = {g['impact_t_s']:.3f} s; separation "
+              f"{g['separation_speed_mps']:.2f} m/s at t = {g['separation_t_s']:.3f} s: ratio {g['restitution']:.3f} "
+              f"(rebound peak {g['rebound_peak_mps']:.2f} m/s at t = {g['rebound_peak_t_s']:.3f} s: {g['peak_ratio']:.3f})"
+              for name, g in (("vehicle (centre of mass)", f), ("hull", f["hull"]))),
             f"peak hull deceleration {f['peak_decel_mps2']:.1f} m/s^2 (30 Hz low pass {f['peak_decel_30hz_mps2']:.1f}); "
             f"peak hull vertical {f['peak_hull_az_mps2']:.1f} m/s^2",
-            f"kinetic energy at impact {f['ke_impact_j'] / 1e3:.0f} kJ, at the rebound peak {f['ke_rebound_j'] / 1e3:.0f} kJ "
+            f"kinetic energy at impact {f['ke_impact_j'] / 1e3:.0f} kJ, at separation {f['ke_rebound_j'] / 1e3:.0f} kJ "
             f"({f['ke_rebound_j'] / f['ke_impact_j']:.1%}); drive work over the impact {f['drive_work_j'] / 1e3:.0f} kJ; "
             f"dissipated or still stored {f['not_returned_j'] / 1e3:.0f} kJ",
             f"hull CoM ends at x = {f['final_x_m']:.2f} m"]

@@ -1,7 +1,8 @@
 """The signals a run records: one table of channel names and the reader that gives their values.
 
 Conventions: ``x_m`` hull CoM distance driven since the start of driving; ``speed_mps`` hull CoM
-velocity along the hull x axis; seat and CoM accelerations are kinematic (gravity excluded), seats in
+velocity along the hull x axis; ``vehicle_speed_mps`` the whole vehicle's centre-of-mass velocity
+(every body's momentum over the total mass) along the hull x axis; seat and CoM accelerations are kinematic (gravity excluded), seats in
 the hull frame, ``hull_az_mps2`` world vertical; ``pitch_rad`` positive nose down, ``roll_rad``
 positive right side down (ISO 8855); ``travel_wheel1_m`` height of the left front road-wheel axle in
 the hull frame minus its design static value (positive: wheel towards the hull); ``load_wheel*``
@@ -65,6 +66,7 @@ READERS = (
     (("time_s",), lambda s: [s.t_s]),
     (("x_m",), lambda s: [s.pos[0] - s.x0]),
     (("speed_mps",), lambda s: [s.speed]),
+    (("vehicle_speed_mps",), lambda s: [float(s.probe.vehicle_velocity() @ s.rot[:, 0])]),
     (tuple(f"{seat}_{axis}_mps2" for seat in SEATS for axis in AXES),
      lambda s: [v for seat in s.probe.seat_accelerations(s.rot) for v in seat]),
     (("hull_az_mps2",), lambda s: [s.probe.hull_acceleration()[2]]),

@@ -7,7 +7,7 @@ Timeseries channel names carry their unit (``_s``, ``_m``, ``_mps``, ``_mps2``, 
 ``_nm``); ``time_s`` is the common time base, uniformly sampled. Channels a complete vehicle run
 provides:
 
-- ``time_s``; ``speed_mps`` (hull forward speed);
+- ``time_s``; ``speed_mps`` (hull forward speed), ``vehicle_speed_mps`` (whole vehicle's centre of mass);
 - ``driver_ax_mps2``, ``driver_ay_mps2``, ``driver_az_mps2``; ``gunner_ax_mps2`` .. ``gunner_az_mps2``:
   seat accelerations in the hull frame, gravity excluded;
 - ``hull_az_mps2`` (centre of mass, vertical, gravity excluded), ``pitch_rad``, ``roll_rad``;

@@ -31,14 +31,15 @@ JOINT_FRAME = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
 
 @dataclass
 class Body:
-    """One rigid body: Exudyn node, object and CoM marker numbers; ``ode2`` the first ODE2 index of
-    its node (position 0..2, rotation vector 3..5), set after assembly."""
+    """One rigid body: Exudyn node, object and CoM marker numbers, ``mass_kg`` [kg]; ``ode2`` the first
+    ODE2 index of its node (position 0..2, rotation vector 3..5), set after assembly."""
 
     node: int
     body: int
     marker: int
     position: np.ndarray
     rotation: np.ndarray
+    mass_kg: float
     ode2: int = -1
 
 
@@ -116,7 +117,7 @@ class Assembly:
             referencePosition=list(map(float, position)), referenceRotationMatrix=rot,
             gravity=[0.0, 0.0, -GRAVITY_MPS2], returnDict=True)
         marker = self.mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=d["bodyNumber"], localPosition=[0.0, 0.0, 0.0]))
-        b = Body(d["nodeNumber"], d["bodyNumber"], marker, np.asarray(position, float), rot)
+        b = Body(d["nodeNumber"], d["bodyNumber"], marker, np.asarray(position, float), rot, float(mass))
         self.bodies.append(b)
         return b
 

@@ -31,6 +31,8 @@ class Probe:
         self.shoe_ref = np.array([[b.position for b in side.shoes] for side in model.sides])  # (2, N, 3)
         self.pad_radius = sp.track.pad_radius_m
         self.rp = sp.sprocket_pitch_radius_m
+        self.body_masses = np.array([b.mass_kg for b in model.bodies])  # (n,) [kg]
+        self.body_velocity_idx = np.array([b.ode2 for b in model.bodies])[:, None] + np.arange(3)  # (n, 3)
 
     # -- hull -------------------------------------------------------------------------------------------
     def hull(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -39,6 +41,12 @@ class Probe:
         g = self.mbs.GetNodeOutput
         return (np.asarray(g(n, OVT.Position)), np.asarray(g(n, OVT.Velocity)),
                 np.asarray(g(n, OVT.RotationMatrix)).reshape(3, 3), np.asarray(g(n, OVT.AngularVelocity)))
+
+    def vehicle_velocity(self) -> np.ndarray:
+        """Velocity of the whole vehicle's centre of mass, world (3,) [m/s]: the momentum of every body
+        over the total mass (the hull's own velocity differs while the running gear moves against it)."""
+        v = np.asarray(self.mbs.systemData.GetODE2Coordinates_t())[self.body_velocity_idx]
+        return self.body_masses @ v / self.body_masses.sum()
 
     @staticmethod
     def angles(rot: np.ndarray) -> tuple[float, float, float]:

@@ -58,6 +58,9 @@ def test_short_drive_holds_speed():
     dt = np.diff(ts["time_s"])
     assert np.allclose(dt, 1 / 500.0, rtol=1e-6) and ts["time_s"][0] == pytest.approx(0.0, abs=1e-9)
     assert np.mean(ts["speed_mps"]) == pytest.approx(30 / 3.6, rel=0.03)
+    # momentum: the running gear (a quarter of the mass) moves with the hull, the closed tracks carry no
+    # net momentum relative to it; what differs are the bodies' oscillations about the hull (mm/s)
+    assert np.mean(ts["vehicle_speed_mps"]) == pytest.approx(np.mean(ts["speed_mps"]), rel=0.01)
     assert abs(np.mean(ts["track_slip"])) < 0.05
     assert np.max(np.abs(ts["hull_lateral_m"])) < 0.05
     assert r.summary["max_shoe_lateral_offset_m"] < 0.02

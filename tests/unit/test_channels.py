@@ -11,7 +11,8 @@ def sample(wheels_per_side: int) -> Sample:
     probe = SimpleNamespace(seat_accelerations=lambda rot: [np.zeros(3), np.zeros(3)],
                             hull_acceleration=lambda: np.zeros(3),
                             wheel_loads=lambda: np.ones((2, wheels_per_side)),
-                            wheel_position=lambda body: np.zeros(3))
+                            wheel_position=lambda body: np.zeros(3),
+                            vehicle_velocity=lambda: np.array([4.5, 0.0, 0.0]))
     model = SimpleNamespace(sides=[SimpleNamespace(wheels=[None])], wheel_local_m=np.zeros((1, 3)),
                             spec=SimpleNamespace(sprocket_pitch_radius_m=0.3))
     return Sample(0.0, np.zeros(3), np.zeros(3), np.eye(3), 0.0, 0.0, 5.0, (10.0, 10.0), (1.0, 2.0), 0.0, 0.0,
@@ -23,6 +24,7 @@ def test_one_value_per_channel():
     assert len(row) == len(CHANNELS)
     assert row[CHANNELS.index("sprocket_torque_right_nm")] == 2.0
     assert row[CHANNELS.index("track_slip")] == pytest.approx(1.0 - 5.0 / 3.0)
+    assert row[CHANNELS.index("speed_mps")] == 5.0 and row[CHANNELS.index("vehicle_speed_mps")] == 4.5
 
 
 def test_another_wheel_count_is_an_error_not_a_shifted_column():

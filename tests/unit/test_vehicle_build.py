@@ -72,3 +72,25 @@ def test_each_contact_family_is_left_out_whole_and_alone(model):
                             contact_families=ALL_FAMILIES - {"rims"})
     assert no_rims.counts["dynamic_triangles"] == 0
     assert no_rims.counts["contact_spheres"] == model.counts["contact_spheres"]
+
+
+def test_the_bodies_carry_the_vehicle_mass_and_give_its_centre_of_mass_velocity(model):
+    """Load sum: the bodies' masses are the vehicle file's total mass, as Exudyn holds them. Momentum:
+    set moving as in steady driving at 8 m/s (impose_forward_speed), the whole vehicle's centre of
+    mass moves at 8 m/s along the hull x: the wheels only spin, and the shoes' velocities relative to
+    the hull, v (r[i-1] - r[i+1]) / 2p around a closed loop, sum to zero (the sum telescopes)."""
+    from study.vehicle.probe import Probe, impose_forward_speed
+
+    masses = [b.mass_kg for b in model.bodies]
+    assert len(masses) == model.counts["bodies"]
+    assert sum(masses) == pytest.approx(model.spec.total_mass_kg, rel=1e-12)
+    assert [model.mbs.GetObjectParameter(b.body, "physicsMass") for b in model.bodies[:5]] == pytest.approx(masses[:5])
+    impose_forward_speed(model, 8.0)
+    sd = model.mbs.systemData
+    sd.SetODE2Coordinates_t(sd.GetODE2Coordinates_t(configuration=exu.ConfigurationType.Initial),
+                            configuration=exu.ConfigurationType.Current)
+    probe = Probe(model)
+    _, _, rot, _ = probe.hull()
+    velocity = probe.vehicle_velocity()
+    assert float(velocity @ rot[:, 0]) == pytest.approx(8.0, rel=1e-9)
+    assert np.linalg.norm(velocity - (velocity @ rot[:, 0]) * rot[:, 0]) < 1e-9 * 8.0
