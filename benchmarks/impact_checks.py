@@ -1,7 +1,8 @@
 """The obstacle checks of the impact work in one table: the five wall cases, the obstacle moved by
-half a shoe pitch, and the 6 km/h limits.
+half a shoe pitch, the 6 km/h limits, and the 2.7 m trench and 0.9 m wall at 6 km/h (the sizes the
+paper gives hull peaks for).
 
-Usage: python benchmarks/impact_checks.py [--jobs 2] [--only wall_cases,half_pitch,limits_6kmh] [--append]
+Usage: python benchmarks/impact_checks.py [--jobs 2] [--only wall_cases,half_pitch,limits_6kmh,paper_peaks_6kmh] [--append]
 
 Every case is the reference vehicle, obstacle face 7 m ahead (half-pitch cases 7.0668 m), 17 m to
 drive, velocity Verlet at the scenario's default step. Prints per case the outcome and reason, where
@@ -36,6 +37,9 @@ CASES = {
     "limits_6kmh": [(f"{kind} {size} m, 6 km/h", {"type": kind, key: size}, 6.0)
                     for kind, key, sizes in (("trench", "width_m", (2.75, 2.78)), ("wall", "height_m", (0.95, 1.0)))
                     for size in sizes],
+    # the sizes the paper gives hull peaks for (about 20 and 19.5 m/s^2 at 6 km/h)
+    "paper_peaks_6kmh": [("trench 2.7 m, 6 km/h", {"type": "trench", "width_m": 2.7}, 6.0),
+                         ("wall 0.9 m, 6 km/h", {"type": "wall", "height_m": 0.9}, 6.0)],
 }
 
 
