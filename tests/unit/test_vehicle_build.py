@@ -84,7 +84,7 @@ def test_the_bodies_carry_the_vehicle_mass_and_give_its_centre_of_mass_velocity(
     masses = [b.mass_kg for b in model.bodies]
     assert len(masses) == model.counts["bodies"]
     assert sum(masses) == pytest.approx(model.spec.total_mass_kg, rel=1e-12)
-    assert [model.mbs.GetObjectParameter(b.body, "physicsMass") for b in model.bodies[:5]] == pytest.approx(masses[:5])
+    assert [model.mbs.GetObjectParameter(b.body, "mass") for b in model.bodies[:5]] == pytest.approx(masses[:5])
     impose_forward_speed(model, 8.0)
     sd = model.mbs.systemData
     sd.SetODE2Coordinates_t(sd.GetODE2Coordinates_t(configuration=exu.ConfigurationType.Initial),
