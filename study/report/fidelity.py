@@ -5,7 +5,8 @@ Read from the runs' ``scenario.json`` (the run as simulated) and the tables. A s
 test when any of :func:`smoke_reasons` holds; the reasons are the workbench's own measurements
 (benchmarks/RESULTS.md): road runs shorter than :data:`ROAD_RUN_S` leave y1, y2 more than 1.5 %
 and y3 up to 15 % from a 10 s window; fewer than :data:`MIN_TEST_POINTS` test points make R² a
-number of little weight; a quadratic response surface of two variables has 6 coefficients, and
+number of little weight (not for an adaptive design: its answer is the threshold with the band of
+its Gaussian process, study.adaptive, and the paper's adaptive studies have no test points); a quadratic response surface of two variables has 6 coefficients, and
 fewer than :data:`MIN_TRAINING_POINTS` training points leave it (and its Q²) barely determined; a
 step above the default 1/3000 s or a scaled arm inertia lowers the seat indices by 3-5 %.
 """
@@ -43,6 +44,7 @@ class Fidelity:
     completed: int = 0
     scenarios: int = 0
     ride_study: bool = False
+    adaptive: bool = False
 
     def smoke_reasons(self) -> list[str]:
         """Why the study is a smoke test, one sentence each; empty when it is not one."""
@@ -50,7 +52,7 @@ class Fidelity:
         if self.ride_study and self.driven_s and min(self.driven_s) < ROAD_RUN_S:
             reasons.append(f"road runs of {_values(self.driven_s)} s driven (ride indices need about {ROAD_RUN_S:g} s: "
                            "shorter runs leave y1, y2 more than 1.5 % and y3 up to 15 % from a 10 s window)")
-        if self.test < MIN_TEST_POINTS:
+        if self.test < MIN_TEST_POINTS and not self.adaptive:
             reasons.append(f"{self.test} test point{'s' if self.test != 1 else ''} (R² and relative RMSE need "
                            f"at least {MIN_TEST_POINTS} to mean much; the paper used 10-15)")
         if self.training < MIN_TRAINING_POINTS:
@@ -67,7 +69,8 @@ class Fidelity:
 def study_fidelity(data: StudyData) -> Fidelity:
     """The fidelity of a study from its runs' scenario.json and its tables."""
     f = Fidelity(training=len(data.train), test=len(data.test), ride_study=data.kind.ride,
-                 completed=sum(r.completed for r in [*data.train, *data.test]))
+                 completed=sum(r.completed for r in [*data.train, *data.test]),
+                 adaptive=(data.meta.get("design") or {}).get("method") == "adaptive")
     evaluation = data.meta.get("evaluation")
     start = evaluation.get("start_s") if isinstance(evaluation, dict) else None
     f.evaluation_start_s = start if isinstance(start, (int, float)) else None

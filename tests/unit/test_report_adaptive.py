@@ -58,3 +58,16 @@ def test_a_study_without_adaptive_json_has_no_adaptive_part_and_alone_says_there
     assert "adaptive-thresholds" not in html
     html = build_report([studies / "adaptive"], studies / "adaptive-report")["html"].read_text()
     assert "no grid study of the same type and model version" in html
+
+
+def test_an_adaptive_study_without_test_points_is_not_a_smoke_test(tmp_path, monkeypatch):
+    """Its answer is the threshold with its band; a grid study with too few test points still is one."""
+    monkeypatch.setenv("FAKE_SIM_SLEEP_S", "0")
+    kw = dict(executor="serial", simulate_fn=fake.fake_simulate, responses_fn=fake.fake_responses, progress=False)
+    run_study(adaptive.adaptive_study(test_count=0), tmp_path / "adaptive", **kw)
+    html = build_report([tmp_path / "adaptive"], tmp_path / "report")["html"].read_text()
+    assert "Smoke test: fake-adaptive" not in html and 'id="figure-adaptive-fake-adaptive"' in html
+    grid = fake.fake_study()
+    run_study(grid, tmp_path / "grid", **kw)
+    html = build_report([tmp_path / "grid"], tmp_path / "grid-report")["html"].read_text()
+    assert f"Smoke test: {grid.study.name}" in html
