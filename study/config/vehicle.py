@@ -281,9 +281,11 @@ class Contact(StrictModel):
                                  description="Guide horn/wheel disc face Coulomb coefficient [-].")
     hull_friction: float = Field(0.5, ge=0, le=MAX_FRICTION, description="Hull/ground Coulomb coefficient [-].")
     ground_friction_decay_spm: float = Field(
-        0.0, ge=0, le=100,
-        description="Paper's slip law mu(v) = mu_s exp(-c v): constant c [s/m]; not applied by GeneralContact "
-        "(friction is regularised Coulomb with mu_s); kept for documentation [s/m].")
+        0.0, ge=0, le=0,
+        description="Paper's slip law mu(v) = mu_s exp(-c v): constant c [s/m], its value lost. Not applied: "
+        "Exudyn's GeneralContact has one Coulomb coefficient per material pair (regularised below "
+        "solver.friction_regularisation_mps), so only 0 (mu = mu_s at every slip speed) is accepted, and a "
+        "value that would not act is refused [s/m].")
 
 
 class Seats(StrictModel):

@@ -73,3 +73,17 @@ def test_unknown_key_rejected(spec):
 def test_solver_defaults():
     s = SolverSettings()
     assert s.integrator == "velocity_verlet" and abs(s.step_size_s - 1 / 3000) < 1e-12 and s.threads == 1
+
+
+def test_the_papers_slip_law_constant_is_refused_rather_than_ignored():
+    """mu(v) = mu_s exp(-c v) cannot act in the GeneralContact (one Coulomb coefficient per pair): a
+    non-zero c would be silently ignored, so it is refused, naming the field."""
+    import pydantic
+    from ruamel.yaml import YAML
+
+    doc = YAML(typ="safe").load(REFERENCE.read_text())
+    doc["contact"]["ground_friction_decay_spm"] = 0.5
+    with pytest.raises(pydantic.ValidationError, match="ground_friction_decay_spm"):
+        VehicleSpec.model_validate(doc)
+    doc["contact"]["ground_friction_decay_spm"] = 0.0
+    assert VehicleSpec.model_validate(doc).contact.ground_friction_decay_spm == 0.0
