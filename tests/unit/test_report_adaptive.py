@@ -18,14 +18,19 @@ from study.pipeline import after_study  # noqa: E402
 from study.report.build import build_report  # noqa: E402
 
 
+def _run(study, folder: Path) -> None:
+    """``study`` (a fake study) run serially into ``folder`` with the fake simulation."""
+    run_study(study, folder, executor="serial", simulate_fn=fake.fake_simulate, responses_fn=fake.fake_responses,
+              progress=False)
+
+
 @pytest.fixture
 def studies(tmp_path, monkeypatch):
     monkeypatch.setenv("FAKE_SIM_SLEEP_S", "0")
-    kw = dict(executor="serial", simulate_fn=fake.fake_simulate, responses_fn=fake.fake_responses, progress=False)
-    run_study(adaptive.adaptive_study(), tmp_path / "adaptive", **kw)
+    _run(adaptive.adaptive_study(), tmp_path / "adaptive")
     grid = fake.fake_study()
     grid.study.thresholds = {"y5_shock_peak_mps2": adaptive.LIMIT}
-    run_study(grid, tmp_path / "grid", **kw)
+    _run(grid, tmp_path / "grid")
     after_study(tmp_path / "grid", log=lambda message: None)  # its thresholds.json
     return tmp_path
 
@@ -63,11 +68,10 @@ def test_a_study_without_adaptive_json_has_no_adaptive_part_and_alone_says_there
 def test_an_adaptive_study_without_test_points_is_not_a_smoke_test(tmp_path, monkeypatch):
     """Its answer is the threshold with its band; a grid study with too few test points still is one."""
     monkeypatch.setenv("FAKE_SIM_SLEEP_S", "0")
-    kw = dict(executor="serial", simulate_fn=fake.fake_simulate, responses_fn=fake.fake_responses, progress=False)
-    run_study(adaptive.adaptive_study(test_count=0), tmp_path / "adaptive", **kw)
+    _run(adaptive.adaptive_study(test_count=0), tmp_path / "adaptive")
     html = build_report([tmp_path / "adaptive"], tmp_path / "report")["html"].read_text()
     assert "Smoke test: fake-adaptive" not in html and 'id="figure-adaptive-fake-adaptive"' in html
     grid = fake.fake_study()
-    run_study(grid, tmp_path / "grid", **kw)
+    _run(grid, tmp_path / "grid")
     html = build_report([tmp_path / "grid"], tmp_path / "grid-report")["html"].read_text()
     assert f"Smoke test: {grid.study.name}" in html
