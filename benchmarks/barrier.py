@@ -3,18 +3,17 @@
 Usage: python benchmarks/barrier.py [--speed 28.8] [--height 1.6] [--append]
 
 The vehicle starts 7 m before a wall (default 1.6 m: well above the 1.28 m second stage, nothing
-climbs it) at the paper's top wall speed. Prints the run's outcome and reason; the impact speed
-(forward speed at the onset of the impact: the last sample before the deceleration passes a tenth of
-its peak), the rebound speed (most negative forward speed after it) and their ratio, for the whole
-vehicle (its centre of mass, every body's momentum over the total mass: the whole-vehicle
-restitution) and for the hull alone (which rebounds further while the running gear, a quarter of
-the mass on compliant bushings, still moves against it); the peak hull deceleration (raw and 30 Hz
-low-passed as the shock index is); and where the kinetic energy went: the vehicle's translational
-kinetic energy at impact and at the rebound peak (total mass x centre-of-mass speed^2 / 2; the
-bodies' motion relative to the centre of mass left out) and the work the drive did over that
+climbs it) at the paper's top wall speed. Prints the run's outcome and reason; for the whole vehicle
+(its centre of mass, every body's momentum over the total mass: the whole-vehicle restitution) and
+for the hull alone (which rebounds further while the running gear, a quarter of the mass on
+compliant bushings, still moves against it): the impact speed, the rebound peak and the speed at
+separation with their ratios to the impact speed (see :func:`impact`); the peak hull deceleration
+(raw and 30 Hz low-passed as the shock index is); and where the kinetic energy went: the vehicle's
+translational kinetic energy at impact and at separation (total mass x centre-of-mass speed^2 / 2;
+the bodies' motion relative to the centre of mass left out) and the work the drive did over that
 interval (tractive force ~ sprocket torques / pitch radius times speed: an estimate, slip
-neglected). What is neither returned nor still stored at the rebound peak was dissipated by the
-contacts and dampers.
+neglected). What is neither returned nor still stored at separation was dissipated by the contacts
+and dampers.
 ``--append`` records the figures in RESULTS.md.
 """
 from __future__ import annotations
@@ -45,8 +44,8 @@ def impact(t: np.ndarray, v: np.ndarray) -> dict:
     the peak). Rebound peak: the most negative speed after it. Separation: the wall's pull ends: after
     the largest forward acceleration within as long after the rebound peak as the onset was before it
     (the unloading of a spring-damper is the shorter half of its contact), the first sample at which
-    the forward acceleration is below a tenth of the peak deceleration. Exudyn's penalty contact F = k d + c d' has no
-    clip at zero: while the penetration d returns to 0 the damper pulls (F < 0), so the speed peaks
+    the forward acceleration is below a tenth of the peak deceleration. Exudyn's penalty contact
+    F = k d + c d' has no clip at zero: while the penetration d returns to 0 the damper pulls (F < 0), so the speed peaks
     during contact above the speed the body leaves with; a coefficient of restitution is the speed at
     separation over the impact speed (``restitution``), the peak gives ``peak_ratio`` (above it).
     """

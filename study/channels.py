@@ -2,8 +2,8 @@
 
 Conventions: ``x_m`` hull CoM distance driven since the start of driving; ``speed_mps`` hull CoM
 velocity along the hull x axis; ``vehicle_speed_mps`` the whole vehicle's centre-of-mass velocity
-(every body's momentum over the total mass) along the hull x axis; seat and CoM accelerations are kinematic (gravity excluded), seats in
-the hull frame, ``hull_az_mps2`` world vertical; ``pitch_rad`` positive nose down, ``roll_rad``
+(every body's momentum over the total mass) along the hull x axis; seat and CoM accelerations are
+kinematic (gravity excluded), seats in the hull frame, ``hull_az_mps2`` world vertical; ``pitch_rad`` positive nose down, ``roll_rad``
 positive right side down (ISO 8855); ``travel_wheel1_m`` height of the left front road-wheel axle in
 the hull frame minus its design static value (positive: wheel towards the hull); ``load_wheel*``
 vertical contact force the track exerts on the wheel (upward positive); ``sprocket_torque_*``
