@@ -26,16 +26,21 @@ _OBSTACLE_FRICTION_DESCRIPTION = (
     "Peak shoe/ground friction coefficient on the obstacle's own faces [-]; default: friction_static.")
 
 
-class FlatTerrain(StrictModel):
-    """Flat, level, rigid ground."""
+class _Road(StrictModel):
+    """What every road has: the Coulomb friction of the shoes' pads on its surface."""
 
-    type: Literal["flat"] = "flat"
-    length_m: float = Field(500.0, gt=0, le=MAX_ROAD_M, description="Length of the road [m].")
     friction_static: float = Field(0.9, gt=0, le=MAX_FRICTION,
                                    description="Peak (static) shoe/ground friction coefficient [-].")
 
 
-class Iso8608Terrain(StrictModel):
+class FlatTerrain(_Road):
+    """Flat, level, rigid ground."""
+
+    type: Literal["flat"] = "flat"
+    length_m: float = Field(500.0, gt=0, le=MAX_ROAD_M, description="Length of the road [m].")
+
+
+class Iso8608Terrain(_Road):
     """ISO 8608 random road by class (A-H, geometric mean Gd(n0)) or an explicit Gd(n0).
 
     The first ``lead_in_m`` are flat; the roughness then fades in over ``ramp_in_m`` (raised cosine).
@@ -61,7 +66,6 @@ class Iso8608Terrain(StrictModel):
         "isotropic", description="Left/right track coherence model.")
     track_gauge_m: float = Field(2.8, gt=0, le=MAX_OBSTACLE_M,
                                  description="Left/right profile distance used by the coherence model [m].")
-    friction_static: float = Field(0.9, gt=0, le=MAX_FRICTION, description="Peak shoe/ground friction coefficient [-].")
 
     @model_validator(mode="after")
     def _check(self):
@@ -75,8 +79,11 @@ class Iso8608Terrain(StrictModel):
         return self
 
 
-class _ObstacleRoad(StrictModel):
+class _ObstacleRoad(_Road):
     """Flat ground with one obstacle (or one row of them); subclasses give its end ``_end_m``."""
+
+    obstacle_friction_static: Optional[float] = Field(None, gt=0, le=MAX_FRICTION,
+                                                      description=_OBSTACLE_FRICTION_DESCRIPTION)
 
     @model_validator(mode="after")
     def _check_on_road(self):
@@ -103,9 +110,6 @@ class TrenchTerrain(_ObstacleRoad):
     edge_radius_m: float = Field(0.0, ge=0, le=MAX_OBSTACLE_M, description="Rounding radius of both top edges [m].")
     position_m: float = Field(20.0, gt=0, le=MAX_ROAD_M, description="Distance from the start to the near face [m].")
     length_m: float = Field(60.0, gt=0, le=MAX_ROAD_M, description="Length of the road [m].")
-    friction_static: float = Field(0.9, gt=0, le=MAX_FRICTION, description="Peak shoe/ground friction coefficient [-].")
-    obstacle_friction_static: Optional[float] = Field(None, gt=0, le=MAX_FRICTION,
-                                                      description=_OBSTACLE_FRICTION_DESCRIPTION)
 
     @model_validator(mode="after")
     def _check_edges(self):
@@ -128,9 +132,6 @@ class WallTerrain(_ObstacleRoad):
     edge_radius_m: float = Field(0.0, ge=0, le=MAX_OBSTACLE_M, description="Rounding radius of the top edge [m].")
     position_m: float = Field(20.0, gt=0, le=MAX_ROAD_M, description="Distance from the start to the wall face [m].")
     length_m: float = Field(60.0, gt=0, le=MAX_ROAD_M, description="Length of the road [m].")
-    friction_static: float = Field(0.9, gt=0, le=MAX_FRICTION, description="Peak shoe/ground friction coefficient [-].")
-    obstacle_friction_static: Optional[float] = Field(None, gt=0, le=MAX_FRICTION,
-                                                      description=_OBSTACLE_FRICTION_DESCRIPTION)
 
     @model_validator(mode="after")
     def _check_edge(self):
@@ -156,9 +157,6 @@ class PlatformTerrain(_ObstacleRoad):
     count: int = Field(5, ge=1, le=1000, description="Number of bumps.")
     position_m: float = Field(20.0, gt=0, le=MAX_ROAD_M, description="Distance from the start to the first bump [m].")
     length_m: float = Field(80.0, gt=0, le=MAX_ROAD_M, description="Length of the road [m].")
-    friction_static: float = Field(0.9, gt=0, le=MAX_FRICTION, description="Peak shoe/ground friction coefficient [-].")
-    obstacle_friction_static: Optional[float] = Field(None, gt=0, le=MAX_FRICTION,
-                                                      description=_OBSTACLE_FRICTION_DESCRIPTION)
 
     @model_validator(mode="after")
     def _check_bumps(self):
@@ -189,9 +187,6 @@ class TrapezoidTerrain(_ObstacleRoad):
     position_m: float = Field(20.0, gt=0, le=MAX_ROAD_M,
                               description="Distance from the start to the obstacle's foot [m].")
     length_m: float = Field(60.0, gt=0, le=MAX_ROAD_M, description="Length of the road [m].")
-    friction_static: float = Field(0.9, gt=0, le=MAX_FRICTION, description="Peak shoe/ground friction coefficient [-].")
-    obstacle_friction_static: Optional[float] = Field(None, gt=0, le=MAX_FRICTION,
-                                                      description=_OBSTACLE_FRICTION_DESCRIPTION)
 
     def face_runs_m(self) -> tuple[float, float]:
         """Horizontal extent of the approach and of the departure face [m] (0 for a vertical face)."""
@@ -220,9 +215,6 @@ class HalfRoundTerrain(_ObstacleRoad):
     position_m: float = Field(20.0, gt=0, le=MAX_ROAD_M,
                               description="Distance from the start to the obstacle's foot [m].")
     length_m: float = Field(60.0, gt=0, le=MAX_ROAD_M, description="Length of the road [m].")
-    friction_static: float = Field(0.9, gt=0, le=MAX_FRICTION, description="Peak shoe/ground friction coefficient [-].")
-    obstacle_friction_static: Optional[float] = Field(None, gt=0, le=MAX_FRICTION,
-                                                      description=_OBSTACLE_FRICTION_DESCRIPTION)
 
     def _end_m(self) -> float:
         return self.position_m + 2 * self.height_m
