@@ -61,20 +61,25 @@ def grid_study(data: StudyData, studies: list[StudyData]) -> StudyData | None:
     return None
 
 
-def levels(document: dict) -> list[dict]:
-    """Rows ``{other: value, threshold, status, low, high, response}`` shown in the table."""
+def levels(document: dict, also: tuple[float, ...] = ()) -> list[dict]:
+    """Rows ``{other: value, threshold, status, low, high, response}`` shown in the table: the
+    design's levels, or every LEVEL_STEP-th level of the stored curve and those of its levels that
+    are in ``also`` (a grid study's levels, so that each grid threshold has its adaptive row)."""
     if document.get("levels"):
         return document["levels"]
     curve = document["curve"]
     other = next(k for k in curve if k not in ("threshold", "low", "high", "status", "response"))
-    return [{other: curve[other][i], **{k: curve[k][i] for k in ("threshold", "status", "low", "high", "response")}}
-            for i in range(0, len(curve[other]), LEVEL_STEP)]
+    return [{other: value, **{k: curve[k][i] for k in ("threshold", "status", "low", "high", "response")}}
+            for i, value in enumerate(curve[other])
+            if i % LEVEL_STEP == 0 or any(_same_level(value, level) for level in also)]
 
 
 def threshold_table(data: StudyData, document: dict, grid: StudyData | None) -> Table:
     along = document["along"]
-    rows = levels(document)
-    other = next(k for k in rows[0] if k not in ("threshold", "status", "low", "high", "response"))
+    curve = document.get("curve", {})
+    other = next(k for k in curve if k not in ("threshold", "low", "high", "status", "response"))
+    grid_rows = _grid_thresholds(grid, other) if grid is not None else {}
+    rows = levels(document, also=tuple(grid_rows))
     along_col = quantity_column(along)
     cols = [variable_column(data, other), quantity_column(f"threshold_{along}", "Threshold"),
             quantity_column(f"low_{along}", "Band low"), quantity_column(f"high_{along}", "Band high"),
@@ -89,7 +94,6 @@ def threshold_table(data: StudyData, document: dict, grid: StudyData | None) -> 
                   f"± {document.get('k_sigma', 2):g} posterior standard deviations; a dash: not reached in the range. "
                   f"{len(document.get('points', []))} runs, stopped by {document.get('stop_reason', '?')}.",
                   cols, study=data.name)
-    grid_rows = _grid_thresholds(grid, other) if grid is not None else {}
     for row in rows:
         status = row.get("status") or ""
         cells = [cell(row[other], cols[0]), cell(row.get("threshold"), along_col), cell(row.get("low"), along_col),
@@ -198,8 +202,11 @@ def _range_min(data: StudyData) -> float | None:
 
 
 def _nearest(rows: dict[float, float | None], value: float) -> float | None:
-    """The grid threshold at ``value`` when the grid has that level (relative 1e-6), else None."""
-    for level, speed in rows.items():
-        if abs(level - value) <= 1e-6 * max(abs(level), abs(value), 1e-12):
-            return speed
-    return None
+    """The grid threshold at ``value`` when the grid has that level, else None."""
+    return next((speed for level, speed in rows.items() if _same_level(level, value)), None)
+
+
+def _same_level(a: float, b: float) -> bool:
+    """Two values of a variable are one level when they agree to a relative 1e-6 (a level written
+    out in JSON by two studies)."""
+    return abs(a - b) <= 1e-6 * max(abs(a), abs(b), 1e-12)

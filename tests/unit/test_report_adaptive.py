@@ -75,3 +75,17 @@ def test_an_adaptive_study_without_test_points_is_not_a_smoke_test(tmp_path, mon
     _run(grid, tmp_path / "grid")
     html = build_report([tmp_path / "grid"], tmp_path / "grid-report")["html"].read_text()
     assert f"Smoke test: {grid.study.name}" in html
+
+
+def test_a_grid_level_between_the_shown_curve_levels_gets_its_own_row():
+    """The road case: a 41-level curve shows every 5th level; the grid's class C mean (index 8)
+    must still stand beside its grid threshold, and a value the curve does not hold adds no row."""
+    from study.report.adaptive_section import LEVEL_STEP, levels
+
+    gd = [6.4e-5 + i * 2.4e-5 for i in range(41)]
+    curve = {"gd_n0_m3": gd, "threshold": [60.0 - i for i in range(41)], "low": [None] * 41, "high": [None] * 41,
+             "status": ["within_range"] * 41, "response": ["y2_driver_awz_mps2"] * 41}
+    shown = [row["gd_n0_m3"] for row in levels({"curve": curve}, also=(2.56e-4, 3.0e-4))]
+    assert shown == sorted(gd[i] for i in set(range(0, 41, LEVEL_STEP)) | {8})
+    row = levels({"curve": curve}, also=(2.56e-4,))[2]
+    assert row["gd_n0_m3"] == pytest.approx(2.56e-4) and row["threshold"] == 52.0
