@@ -68,7 +68,7 @@ def levels(document: dict, also: tuple[float, ...] = ()) -> list[dict]:
     if document.get("levels"):
         return document["levels"]
     curve = document["curve"]
-    other = next(k for k in curve if k not in ("threshold", "low", "high", "status", "response"))
+    other = _other_variable(curve)
     return [{other: value, **{k: curve[k][i] for k in ("threshold", "status", "low", "high", "response")}}
             for i, value in enumerate(curve[other])
             if i % LEVEL_STEP == 0 or any(_same_level(value, level) for level in also)]
@@ -76,8 +76,7 @@ def levels(document: dict, also: tuple[float, ...] = ()) -> list[dict]:
 
 def threshold_table(data: StudyData, document: dict, grid: StudyData | None) -> Table:
     along = document["along"]
-    curve = document.get("curve", {})
-    other = next(k for k in curve if k not in ("threshold", "low", "high", "status", "response"))
+    other = _other_variable(document["curve"])
     grid_rows = _grid_thresholds(grid, other) if grid is not None else {}
     rows = levels(document, also=tuple(grid_rows))
     along_col = quantity_column(along)
@@ -133,7 +132,7 @@ def order_table(data: StudyData, document: dict) -> Table:
 def curve_figure(data: StudyData, document: dict, grid: StudyData | None) -> Figure:
     """The threshold curve and band against the other variable, the points numbered in order."""
     curve, along = document["curve"], document["along"]
-    other = next(k for k in curve if k not in ("threshold", "low", "high", "status", "response"))
+    other = _other_variable(curve)
     top = max(p[along] for p in document["points"]) if document.get("points") else None
     top = _range_top(data, along, top)
     x = np.array(curve[other], dtype=float)
@@ -169,6 +168,11 @@ def curve_figure(data: StudyData, document: dict, grid: StudyData | None) -> Fig
     return Figure(key, title, "Threshold of the adaptive design's Gaussian processes (line), its band (shaded; "
                   "not reached in the range is drawn at the range top) and every run, numbered in the order chosen.",
                   svg, data.name)
+
+
+def _other_variable(curve: dict) -> str:
+    """The variable the stored curve runs along (its one key besides the threshold's)."""
+    return next(k for k in curve if k not in ("threshold", "low", "high", "status", "response"))
 
 
 def _range_top(data: StudyData, along: str, fallback: float | None) -> float:
