@@ -21,6 +21,8 @@ from study.report.tables import Cell, Table, cell, label_of, quantity_column, sh
 ADAPTIVE_JSON = "adaptive.json"
 #: Levels shown when the other variable has none: every LEVEL_STEP-th value of the stored curve.
 LEVEL_STEP = 5
+#: The stored curve's fields per level besides the variable it runs along.
+CURVE_FIELDS = ("threshold", "status", "low", "high", "response")
 OUTCOME_MARKERS = {"completed": ("o", "tab:blue"), "not_passed": ("^", "tab:red"), "failed": ("x", "tab:gray")}
 
 
@@ -69,7 +71,7 @@ def levels(document: dict, also: tuple[float, ...] = ()) -> list[dict]:
         return document["levels"]
     curve = document["curve"]
     other = _other_variable(curve)
-    return [{other: value, **{k: curve[k][i] for k in ("threshold", "status", "low", "high", "response")}}
+    return [{other: value, **{k: curve[k][i] for k in CURVE_FIELDS}}
             for i, value in enumerate(curve[other])
             if i % LEVEL_STEP == 0 or any(_same_level(value, level) for level in also)]
 
@@ -171,8 +173,8 @@ def curve_figure(data: StudyData, document: dict, grid: StudyData | None) -> Fig
 
 
 def _other_variable(curve: dict) -> str:
-    """The variable the stored curve runs along (its one key besides the threshold's)."""
-    return next(k for k in curve if k not in ("threshold", "low", "high", "status", "response"))
+    """The variable the stored curve runs along (its one key not in CURVE_FIELDS)."""
+    return next(k for k in curve if k not in CURVE_FIELDS)
 
 
 def _range_top(data: StudyData, along: str, fallback: float | None) -> float:
