@@ -93,7 +93,8 @@ def threshold_table(data: StudyData, document: dict, grid: StudyData | None) -> 
                   f"Lowest {label_of(along).lower()} at which a response reaches its limit ({limits}), from the "
                   f"adaptive design's Gaussian processes ({document.get('method', '')}); band: the same for the mean "
                   f"± {document.get('k_sigma', 2):g} posterior standard deviations; a dash: not reached in the range. "
-                  f"{len(document.get('points', []))} runs, stopped by {document.get('stop_reason', '?')}.",
+                  f"{len(document.get('points', []))} runs, stopped by {document.get('stop_reason', '?')}."
+                  f"{scatter_sentence(document)}",
                   cols, study=data.name)
     for row in rows:
         status = row.get("status") or ""
@@ -104,6 +105,22 @@ def threshold_table(data: StudyData, document: dict, grid: StudyData | None) -> 
             cells.append(cell(_nearest(grid_rows, row[other]), along_col))
         table.add_row(cells)
     return table
+
+
+def scatter_sentence(document: dict) -> str:
+    """`` Fitted scatter ...``: each response's fitted noise sd (``noise`` of adaptive.json), the
+    scatter of one run about the model's mean: of ``ln y`` (about a relative scatter) or of ``y`` in
+    the response's unit; near zero the model passes through every run. "" without ``noise``."""
+    parts = []
+    for response, noise in (document.get("noise") or {}).items():
+        sd = noise.get("sd")
+        if sd is None:
+            continue
+        parts.append(f"{short_of(response)} sd of ln y {sd:.2g} (about {100 * sd:.2g} %)" if noise.get("log")
+                     else f"{short_of(response)} sd {sd:.3g} (in its unit)")
+    if not parts:
+        return ""
+    return " Fitted scatter of one run about the mean (the noise term): " + "; ".join(parts) + "."
 
 
 def order_table(data: StudyData, document: dict) -> Table:

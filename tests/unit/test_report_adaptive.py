@@ -89,3 +89,18 @@ def test_a_grid_level_between_the_shown_curve_levels_gets_its_own_row():
     assert shown == sorted(gd[i] for i in set(range(0, 41, LEVEL_STEP)) | {8})
     row = levels({"curve": curve}, also=(2.56e-4,))[2]
     assert row["gd_n0_m3"] == pytest.approx(2.56e-4) and row["threshold"] == 52.0
+
+
+def test_the_threshold_table_states_each_responses_fitted_scatter(studies):
+    """What the design's noise term came to, from adaptive.json, in the caption of its table."""
+    from study.report.adaptive_section import scatter_sentence
+
+    document = json.loads((studies / "adaptive" / "adaptive.json").read_text())
+    sd = document["noise"]["y5_shock_peak_mps2"]["sd"]
+    sentence = scatter_sentence(document)
+    assert f"y5 sd of ln y {sd:.2g}" in sentence
+    html = build_report([studies / "adaptive"], studies / "report")["html"].read_text()
+    assert "Fitted scatter of one run about the mean" in html
+    assert scatter_sentence({"noise": {"y3_travel_rms_m": {"log": False, "sd": 0.0123}}}) == (
+        " Fitted scatter of one run about the mean (the noise term): y3 sd 0.0123 (in its unit).")
+    assert scatter_sentence({}) == ""
