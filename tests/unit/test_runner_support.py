@@ -4,8 +4,11 @@ The fake study bypasses the YAML loader (``run_study`` takes any object with ``.
 ``.scenario_for``): trench width 2.0-2.6 m x speed 10-30 km/h, 3 x 3 grid, plus test points.
 The fake simulations are module-level functions, so worker processes import them by name.
 
-Environment: ``FAKE_SIM_SLEEP_S`` (seconds each fake run sleeps) and ``FAKE_SIM_COUNTER`` (a file
-each fake run appends ``[speed_kmh, width_m or height_m]`` to, one JSON line per computed run).
+Environment: ``FAKE_SIM_SLEEP_S`` (seconds each fake run sleeps), ``FAKE_SIM_COUNTER`` (a file
+each fake run appends ``[speed_kmh, width_m or height_m]`` to, one JSON line per computed run) and
+``FAKE_SIM_GATE`` (a path: once the counter holds ``FAKE_SIM_GATE_AFTER`` runs, each further run
+waits, up to :data:`GATE_TIMEOUT_S`, until that path exists; a test then knows its study is still
+running, however loaded the machine).
 """
 from __future__ import annotations
 
@@ -15,6 +18,7 @@ import os
 import sys
 import time
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -69,6 +73,7 @@ def fake_simulate(scenario: RunScenario, progress: bool = False, log=None) -> Ru
     (trench width or wall height)."""
     time.sleep(float(os.environ.get("FAKE_SIM_SLEEP_S", "0")))
     counter = os.environ.get("FAKE_SIM_COUNTER")
+    _wait_at_gate(counter)
     if counter:
         line = json.dumps(run_id(scenario.model_dump(mode="json"))) + "\n"
         fd = os.open(counter, os.O_WRONLY | os.O_APPEND | os.O_CREAT)
@@ -79,6 +84,23 @@ def fake_simulate(scenario: RunScenario, progress: bool = False, log=None) -> Ru
     if log is not None:
         log.info("fake run at %s km/h", scenario.speed_kmh)
     return RunResult("completed", timeseries=_signals(scenario, scenario.drive_time_s), summary={"fake": True})
+
+
+#: Longest a fake run waits at its gate [s] (a test that never opens it fails on its own timeout first).
+GATE_TIMEOUT_S = 120.0
+
+
+def _wait_at_gate(counter: str | None) -> None:
+    """Wait for ``FAKE_SIM_GATE`` to exist once ``counter`` holds ``FAKE_SIM_GATE_AFTER`` runs."""
+    gate = os.environ.get("FAKE_SIM_GATE")
+    if not gate or not counter:
+        return
+    done = len(Path(counter).read_text().splitlines()) if os.path.exists(counter) else 0
+    if done < int(os.environ.get("FAKE_SIM_GATE_AFTER", "0")):
+        return
+    deadline = time.monotonic() + GATE_TIMEOUT_S
+    while not os.path.exists(gate) and time.monotonic() < deadline:
+        time.sleep(0.02)
 
 
 def mixed_simulate(scenario: RunScenario, progress: bool = False, log=None) -> RunResult:

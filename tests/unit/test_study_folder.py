@@ -70,14 +70,16 @@ def _rows(path: Path) -> list[dict]:
 
 
 def test_a_second_study_on_a_running_folder_exits_2_and_every_run_stays_whole(tmp_path):
-    out, counter = tmp_path / "study", tmp_path / "counter.txt"
-    env = {"FAKE_SIM_COUNTER": str(counter), "FAKE_SIM_SLEEP_S": "0.3"}
+    out, counter, gate = tmp_path / "study", tmp_path / "counter.txt", tmp_path / "gate"
+    # the first study's third run waits at the gate until the second study has been refused
+    env = {"FAKE_SIM_COUNTER": str(counter), "FAKE_SIM_GATE": str(gate), "FAKE_SIM_GATE_AFTER": "2"}
     first = _driver(out, env)
     _wait_for(lambda: len(_finished(out)) >= 2, first)
     second = _driver(out, env)
     _, err = second.communicate(timeout=60)
     assert second.returncode == 2, err.decode()
     assert f"pid {first.pid} on host {socket.gethostname()}" in err.decode()
+    gate.touch()
     _, err = first.communicate(timeout=120)
     assert first.returncode == 0, err.decode()
 
