@@ -1,5 +1,6 @@
 """What each contact family costs: the full model's time per step with every family, without each
-one, and without contact at all (the floor: the same bodies and joints).
+one, without GeneralContact's sphere/sphere search, and without contact at all (the floor: the same
+bodies and joints).
 
 Usage: python benchmarks/contact_cost.py [--steps 900] [--repeats 3] [--step-rate 3000]
 
@@ -31,10 +32,12 @@ from study.vehicle.solver import phase_settings, solver_type  # noqa: E402
 BASE = Path(__file__).resolve().parents[1] / "scenarios" / "paper" / "road_base.yaml"
 
 
-def time_steps(sc, families, steps: int, contact: bool = True) -> float:
-    """Process CPU seconds for ``steps`` steps of the model built with ``families``."""
+def time_steps(sc, families, steps: int, contact: bool = True, sphere_sphere: bool = True) -> float:
+    """Process CPU seconds for ``steps`` steps of the model built with ``families``; ``sphere_sphere``
+    False switches off GeneralContact's sphere/sphere search (pins on teeth and the bump stops go with it)."""
     _, _, model = build_model(sc, families)
     model.contact.isActive = contact
+    model.contact.sphereSphereContact = sphere_sphere
     settings = phase_settings(sc.solver, 0.0, steps)
     t0 = time.process_time()
     model.mbs.SolveDynamic(settings, solverType=solver_type(sc.solver))
@@ -55,11 +58,13 @@ def main(argv=None) -> int:
     print("|---|---|---|---|---|")
     for name, terrain in terrains.items():
         sc = RunScenario.model_validate({**base.model_dump(), "terrain": terrain, "solver": sol.model_dump()})
-        cases = [("floor (no contact)", ALL_FAMILIES, False), ("all families", ALL_FAMILIES, True)]
-        cases += [(f"without {f}", ALL_FAMILIES - {f}, True) for f in FAMILIES]
+        cases = [("floor (no contact)", ALL_FAMILIES, False, True), ("all families", ALL_FAMILIES, True, True)]
+        cases += [(f"without {f}", ALL_FAMILIES - {f}, True, True) for f in FAMILIES]
+        cases += [("without the sphere/sphere search", ALL_FAMILIES, True, False)]
         floor = None
-        for label, families, contact in cases:
-            cpu = statistics.median(time_steps(sc, families, args.steps, contact) for _ in range(args.repeats))
+        for label, families, contact, sphere_sphere in cases:
+            cpu = statistics.median(time_steps(sc, families, args.steps, contact, sphere_sphere)
+                                    for _ in range(args.repeats))
             us = 1e6 * cpu / args.steps
             floor = floor or us
             print(f"| {name} | {label} | {us:.0f} | {us * args.step_rate / 1e6:.2f} | {us / floor:.2f} |", flush=True)
