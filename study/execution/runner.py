@@ -537,9 +537,25 @@ def _provenance(loaded: StudySource, evaluation: dict, started: float) -> dict:
             versions[package] = None
     return {**meta, "seeds": {"design": study.design.seed, "test_points": study.test_points.seed},
             "evaluation": evaluation, "model_version": MODEL_VERSION, "package_versions": versions,
-            "platform": platform.platform(), "command": sys.argv,
+            "platform": platform.platform(), "processor": processor_name(), "command": sys.argv,
             "created": datetime.fromtimestamp(started, timezone.utc).isoformat(timespec="seconds"),
             "tables": {"training": TABLE_FILE, "test": TEST_FILE}}
+
+
+def processor_name(cpuinfo: str = "/proc/cpuinfo") -> str:
+    """The CPU the study ran on: the first ``model name`` of ``cpuinfo`` (Linux), else what
+    :func:`platform.processor` or :func:`platform.machine` says. Recorded because the same code and
+    packages give obstacle runs a few per cent apart on different CPUs (benchmarks/RESULTS.md,
+    2026-12-20): two studies that differ in it are not expected to agree to the digit."""
+    try:
+        with open(cpuinfo, encoding="utf-8", errors="replace") as f:
+            for line in f:
+                key, _, value = line.partition(":")
+                if key.strip() == "model name" and value.strip():
+                    return value.strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
 
 
 def _problem(loaded: StudySource, field: str, message: str) -> Problem | str:

@@ -4,6 +4,7 @@ from __future__ import annotations
 import csv
 import hashlib
 import json
+import platform
 import sys
 import types
 from pathlib import Path
@@ -17,7 +18,7 @@ from study import MODEL_VERSION  # noqa: E402
 from study.cli import main  # noqa: E402
 from study.execution import cache  # noqa: E402
 from study.execution.executors import SerialExecutor, make_backend, parse_dask_address  # noqa: E402
-from study.execution.runner import StudyRunError, execute_run, run_study  # noqa: E402
+from study.execution.runner import StudyRunError, execute_run, processor_name, run_study  # noqa: E402
 
 
 def _run(study, out, **kw):
@@ -133,6 +134,7 @@ def test_table_layout_design_order_and_study_json(tmp_path, counter):
     assert info["runs"]["training"]["completed"] == 9 and info["runs"]["test"]["completed"] == 3
     assert info["seeds"] == {"design": 0, "test_points": 7} and info["evaluation"] == {"start_s": 0.2}
     assert {"numpy", "scipy", "pydantic", "python", "exudyn", "scikit-learn"} <= set(info["package_versions"])
+    assert info["processor"] == processor_name() and info["processor"]
     assert info["study_file"] is None and "created" in info and "finished" in info
     assert info["study_type"] == "trench" and info["variables"][0]["name"] == "width_m"
     assert (summary.training, summary.test, summary.computed, summary.cached) == (9, 3, 12, 0)
@@ -317,3 +319,11 @@ def test_a_study_file_through_the_loader_records_its_sources(tmp_path, counter):
     rows = _rows(tmp_path / "out" / "table.csv")
     assert [(r["height_m"], r["speed_kmh"]) for r in rows] == [("0.4", "3.6"), ("0.4", "28.8"),
                                                                ("0.9", "3.6"), ("0.9", "28.8")]
+
+
+def test_the_processor_is_the_first_model_name_of_cpuinfo_or_what_platform_says(tmp_path):
+    cpuinfo = tmp_path / "cpuinfo"
+    cpuinfo.write_text("processor\t: 0\nvendor_id\t: AuthenticAMD\nmodel name\t: AMD EPYC 7B13\n\n"
+                       "processor\t: 1\nmodel name\t: AMD EPYC 7B13\n")
+    assert processor_name(str(cpuinfo)) == "AMD EPYC 7B13"
+    assert processor_name(str(tmp_path / "missing")) == (platform.processor() or platform.machine())
