@@ -520,9 +520,10 @@ def _failure_lines(keys: dict[str, list[str]], records: dict[str, dict]) -> list
 
 def _provenance(loaded: StudySource, evaluation: dict, started: float) -> dict:
     """The fixed part of study.json: the study file's fields (``kind`` aside), its source files and
-    their sha256, the seeds, the evaluation settings, the versions. The report reads ``name``,
-    ``study_type``, ``variables``, ``responses``, ``design``, ``surrogates``, ``report``,
-    ``study_file``, ``study_sha256``, ``created``, ``model_version`` and ``package_versions``."""
+    their sha256, the seeds, the evaluation settings, the versions, the platform and processor. The
+    report reads ``name``, ``study_type``, ``variables``, ``responses``, ``design``, ``surrogates``,
+    ``report``, ``study_file``, ``study_sha256``, ``created``, ``model_version`` and
+    ``package_versions``, and lists the rest in its provenance table."""
     study = loaded.study
     meta = study.model_dump(mode="json", exclude={"kind"})
     for prefix, attr in (("study", "doc"), ("base", "base_doc")):
