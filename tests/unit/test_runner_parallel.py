@@ -52,8 +52,7 @@ def test_processes_and_a_dask_local_cluster_give_the_serial_table(tmp_path):
 def test_an_interrupted_study_resumes_without_recomputing_finished_runs(tmp_path, monkeypatch, target):
     out, counter = tmp_path / "study", tmp_path / "counter.txt"
     # runs after the third wait at a gate that is never opened: the study is surely running when interrupted
-    env = dict(os.environ, FAKE_SIM_COUNTER=str(counter), FAKE_SIM_SLEEP_S="0.3", FAKE_SIM_GATE=str(tmp_path / "gate"),
-               FAKE_SIM_GATE_AFTER="3")
+    env = dict(os.environ, FAKE_SIM_COUNTER=str(counter), FAKE_SIM_GATE=str(tmp_path / "gate"), FAKE_SIM_GATE_AFTER="3")
     code = (f"import sys; sys.path.insert(0, {str(Path(__file__).parent)!r}); "
             f"import test_runner_support as s; s.interrupted_main({str(out)!r})")
     proc = subprocess.Popen([sys.executable, "-c", code], env=env, start_new_session=True,

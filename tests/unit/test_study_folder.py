@@ -74,12 +74,14 @@ def test_a_second_study_on_a_running_folder_exits_2_and_every_run_stays_whole(tm
     # the first study's third run waits at the gate until the second study has been refused
     env = {"FAKE_SIM_COUNTER": str(counter), "FAKE_SIM_GATE": str(gate), "FAKE_SIM_GATE_AFTER": "2"}
     first = _driver(out, env)
-    _wait_for(lambda: len(_finished(out)) >= 2, first)
-    second = _driver(out, env)
-    _, err = second.communicate(timeout=60)
-    assert second.returncode == 2, err.decode()
-    assert f"pid {first.pid} on host {socket.gethostname()}" in err.decode()
-    gate.touch()
+    try:
+        _wait_for(lambda: len(_finished(out)) >= 2, first)
+        second = _driver(out, env)
+        _, err = second.communicate(timeout=60)
+        assert second.returncode == 2, err.decode()
+        assert f"pid {first.pid} on host {socket.gethostname()}" in err.decode()
+    finally:
+        gate.touch()  # also when an assertion failed: the first study must not wait out its gated runs
     _, err = first.communicate(timeout=120)
     assert first.returncode == 0, err.decode()
 
