@@ -15,6 +15,7 @@ from study.config.loader import load_run_scenario
 from study.errors import EXIT_OK, InputError, Problem
 from study.files import check_output_dir
 from study.terrain.build import Terrain, build_terrain
+from study.terrain.size import terrain_size_problem
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -40,6 +41,10 @@ def run(args: argparse.Namespace) -> int:
     out = check_output_dir(args.out)
     scenario = load_run_scenario(args.scenario)
     max_dx_m = args.max_dx_m if args.max_dx_m is not None else scenario.vehicle.track.pitch_m / 2
+    too_large = terrain_size_problem(scenario.terrain, max_dx_m, args.road_width_m)
+    if too_large:  # refused before anything is allocated, at the option that sets the size
+        option = "--max-dx-m" if args.max_dx_m is not None else "--road-width-m"
+        raise InputError(Problem(option, 0, 0, option.lstrip("-").replace("-", "_"), f"{args.scenario}: {too_large}"))
     try:
         terrain = build_terrain(scenario.terrain, max_dx_m=max_dx_m, road_width_m=args.road_width_m)
     except ValueError as exc:

@@ -6,6 +6,7 @@ or less); stations sit exactly on every vertex of an obstacle section, so face p
 heights are exact. A random road is sampled on its uniform profile grid, which must resolve the
 shortest wave synthesised (``max_dx_m`` below 1 / (2 n_max)). The mesh also covers a flat apron of
 ``rear_apron_m`` behind x = 0 so that a vehicle placed with its centre near x = 0 stands on ground.
+A road too large to build (:mod:`study.terrain.size`) is refused before anything is allocated.
 """
 from __future__ import annotations
 
@@ -20,6 +21,7 @@ from study.config.terrain import Iso8608Terrain
 from study.terrain.iso8608 import ramp_in_weight, road_class_gd, track_harmonics
 from study.terrain.mesh import PavementMesh, SurfaceGrid, lateral_columns
 from study.terrain.obstacles import ObstacleInfo, Section, VerticalFace, obstacle_section
+from study.terrain.size import terrain_size_problem
 
 
 @dataclass(frozen=True)
@@ -68,6 +70,9 @@ def build_terrain(spec, max_dx_m: float = 0.1, road_width_m: float = 5.0, *, max
             raise ValueError(f"{name} must be positive, not {value!r}")
     if not rear_apron_m >= 0:
         raise ValueError(f"rear_apron_m must not be negative, not {rear_apron_m!r}")
+    too_large = terrain_size_problem(spec, max_dx_m, road_width_m, max_dy_m=max_dy_m, rear_apron_m=rear_apron_m)
+    if too_large:
+        raise ValueError(too_large)
     x_m = _uniform_grid(spec.length_m, max_dx_m)
     if isinstance(spec, Iso8608Terrain):
         return _random_road(spec, x_m, road_width_m, max_dy_m, rear_apron_m)
