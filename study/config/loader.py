@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterable
 
+import numpy as np
 from pydantic import BaseModel, ValidationError
 from ruamel.yaml import YAML
 from ruamel.yaml.comments import CommentedMap, CommentedSeq
@@ -192,9 +193,20 @@ def file_kind(doc: SourceDoc) -> str:
 
 
 def load_vehicle(path: str | Path) -> VehicleSpec:
-    """Load and validate a vehicle file."""
-    doc = read_yaml(path)
-    return validate(VehicleSpec, doc)
+    """Load and validate a vehicle file, its geometry included (:mod:`study.config.stance`)."""
+    return validate_vehicle(read_yaml(path))
+
+
+def validate_vehicle(doc: SourceDoc) -> VehicleSpec:
+    """A vehicle file's model, refused when a field is bad or the vehicle cannot stand (a track
+    loop that does not close, overlapping road wheels ...: :func:`study.config.stance.vehicle_problems`)."""
+    from study.config.stance import vehicle_problems
+
+    spec = validate(VehicleSpec, doc)
+    problems = [doc.problem(field, message) for field, message in vehicle_problems(spec)]
+    if problems:
+        raise InputError(problems)
+    return spec
 
 
 def load_run_file(path: str | Path) -> tuple[RunScenarioFile, SourceDoc]:
@@ -271,10 +283,13 @@ def load_study(path: str | Path) -> LoadedStudy:
     problems = []
     for i, var in enumerate(study.variables):
         try:
-            get_dotted(base_data, var.path)
+            value = get_dotted(base_data, var.path)
         except KeyError:
             problems.append(doc.problem(f"variables.{i}.path",
                                         f"{var.path!r} is not a field of the base scenario {base_path.name}"))
+            continue
+        if isinstance(value, int) and not isinstance(value, bool):
+            problems += [doc.problem(field, message) for field, message in _whole_number_problems(study, i)]
     if problems:
         raise InputError(problems)
     # resolve the corners of the design space once: a bad range (a negative speed, a width the
@@ -292,6 +307,33 @@ def load_study(path: str | Path) -> LoadedStudy:
     return loaded
 
 
+def _whole_number_problems(study: StudyFile, index: int) -> list[tuple[str, str]]:
+    """Why variable ``index`` of ``study``, which sets a whole-number field (a seed, a count), would
+    get fractional values: from a design other than a grid, from grid levels between whole numbers,
+    or from test points (drawn at random in the box)."""
+    from study.doe import round_value
+
+    var = study.variables[index]
+    problems = []
+    if study.design.method != "grid":
+        problems.append((f"variables.{index}.path",
+                         f"{var.path} takes whole numbers, and a {study.design.method} design gives it fractional "
+                         f"values: use design method grid, with levels on whole numbers"))
+    elif var.levels is not None:
+        levels = [round_value(x) for x in np.linspace(var.min, var.max, var.levels)]
+        fractional = [x for x in levels if not x.is_integer()]
+        if fractional:
+            problems.append((f"variables.{index}.levels",
+                             f"{var.path} takes whole numbers; {var.levels} levels from {var.min:g} to {var.max:g} "
+                             f"fall on {', '.join(f'{x:g}' for x in fractional[:3])}"
+                             + (" ..." if len(fractional) > 3 else "")))
+    if study.test_points.count:
+        problems.append(("test_points.count",
+                         f"test points are drawn at random in the box, so {var.path} (whole numbers) would get "
+                         f"fractional values: set count: 0, or vary another field"))
+    return problems
+
+
 def validate_file(path: str | Path) -> str:
     """Validate any scenario file by its kind, resolving references; return the kind."""
     doc = read_yaml(path)
@@ -301,7 +343,7 @@ def validate_file(path: str | Path) -> str:
     elif kind == "study":
         load_study(path)
     else:
-        validate(VehicleSpec, doc)
+        validate_vehicle(doc)
     return kind
 
 

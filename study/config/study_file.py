@@ -22,6 +22,13 @@ MAX_STUDY_RUNS = 10_000
 STUDY_NAME_PATTERN = r"^[A-Za-z0-9_][A-Za-z0-9._-]{0,99}$"
 #: The variable an adaptive design's threshold is a value of, unless ``design.along`` says otherwise.
 ADAPTIVE_ALONG = "speed_kmh"
+#: Columns of a study table (``table.csv``, ``test.csv``; :mod:`study.execution.runner`) around the
+#: design variables': the row number before them, the run's results after them.
+ROW_COLUMN = "point"
+RUN_COLUMNS = {"outcome": "the run's outcome", "reason": "why the run did not complete",
+               "wall_time_s": "the run's wall time", "run_key": "the run's folder"}
+#: Every column of a study table that is not a design variable's: no variable may take one of these names.
+RESULT_COLUMNS = (ROW_COLUMN, *RESPONSE_NAMES, *RUN_COLUMNS)
 
 
 class DesignVariable(StrictModel):
@@ -33,6 +40,16 @@ class DesignVariable(StrictModel):
     max: float = Field(..., description="Upper bound, in the unit of the name.")
     levels: Optional[int] = Field(None, ge=2, le=MAX_STUDY_RUNS,
                                   description="Number of equally spaced levels (grid designs).")
+
+    @field_validator("name")
+    @classmethod
+    def _not_a_result_column(cls, name: str) -> str:
+        if name in RESULT_COLUMNS:
+            what = "a response" if name in RESPONSE_NAMES else RUN_COLUMNS.get(name, "the row number")
+            raise ValueError(f"{name!r} is the name of a result column of the study table ({what}): the table would "
+                             f"have two columns {name!r}; give the variable another name (result columns: "
+                             f"{', '.join(RESULT_COLUMNS)})")
+        return name
 
     @model_validator(mode="after")
     def _range(self):
@@ -147,6 +164,11 @@ class StudyFile(StrictModel):
         names = [v.name for v in self.variables]
         if len(set(names)) != len(names):
             raise ValueError(f"duplicate variable names: {names}")
+        paths = [v.path for v in self.variables]
+        if len(set(paths)) != len(paths):
+            twice = sorted({p for p in paths if paths.count(p) > 1})
+            raise ValueError(f"variables set the same field twice ({', '.join(twice)}): the later value would "
+                             f"override the earlier one, and the table would show a value no run had")
         if self.design.method == "grid":
             missing = [v.name for v in self.variables if v.levels is None]
             if missing:

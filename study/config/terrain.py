@@ -96,6 +96,10 @@ class _ObstacleRoad(_Road):
     def _end_m(self) -> float:
         raise NotImplementedError
 
+    def start_m(self) -> float:
+        """Where the ground first leaves the flat road before the obstacle [m]: ``position_m``."""
+        return self.position_m
+
 
 class TrenchTerrain(_ObstacleRoad):
     """A trench across the road: flat ground, a gap of ``width_m`` and ``depth_m``, flat ground.
@@ -122,6 +126,10 @@ class TrenchTerrain(_ObstacleRoad):
 
     def _end_m(self) -> float:
         return self.position_m + self.width_m + self.edge_radius_m
+
+    def start_m(self) -> float:
+        """Where the near edge's rounding begins [m], ``edge_radius_m`` before the near face."""
+        return self.position_m - self.edge_radius_m
 
 
 class WallTerrain(_ObstacleRoad):
