@@ -1,17 +1,25 @@
 """``run-study``: the workbench's command line.
 
 Exit codes: 0 success, 1 runtime failure, 2 bad input (every problem printed as
-``file:line:col: field: message``). Each subcommand lives in ``study.commands.<name>`` with
-``add_arguments(parser)`` and ``run(args) -> int``; its input is validated before any work.
+``file:line:col: field: message``), 130 interrupted (Ctrl-C, or SIGTERM: a batch system's stop, in
+every command). Each subcommand lives in ``study.commands.<name>`` with ``add_arguments(parser)``
+and ``run(args) -> int``; its input is validated before any work. An OS error that reaches this
+level (a full disk, a name too long, a folder that cannot be written) is one line naming the path,
+exit 2 when it comes from a path the user gave and 1 otherwise (:func:`study.errors.os_error_exit_code`).
 """
 from __future__ import annotations
 
 import argparse
 import importlib
+import signal
 import sys
+import threading
 
 from study import __version__
-from study.errors import EXIT_BAD_INPUT, EXIT_RUNTIME, InputError
+from study.errors import EXIT_BAD_INPUT, EXIT_RUNTIME, InputError, os_error_exit_code, os_error_line
+
+#: Exit code of an interrupted command (128 + SIGINT, as a shell reports Ctrl-C).
+EXIT_INTERRUPTED = 130
 
 SUBCOMMANDS = {
     "validate": "check scenario files (run, study, vehicle) and report every problem with file:line:col",
@@ -63,6 +71,8 @@ def main(argv: list[str] | None = None) -> int:
     if args._module is None:
         print(f"run-study {args._name}: not implemented yet", file=sys.stderr)
         return EXIT_RUNTIME
+    in_main_thread = threading.current_thread() is threading.main_thread()  # where signals can be handled
+    previous = signal.signal(signal.SIGTERM, _interrupt) if in_main_thread else None  # a batch stop: like Ctrl-C
     try:
         return int(args._module.run(args) or 0)
     except InputError as exc:
@@ -71,7 +81,20 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print("interrupted; finished work is kept", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
+    except OSError as exc:
+        print(f"run-study {args._name}: {os_error_line(exc)}; finished work is kept", file=sys.stderr)
+        return os_error_exit_code(exc)
+    except MemoryError:
+        print(f"run-study {args._name}: out of memory; finished work is kept", file=sys.stderr)
+        return EXIT_RUNTIME
+    finally:
+        if in_main_thread:
+            signal.signal(signal.SIGTERM, signal.SIG_DFL if previous is None else previous)
+
+
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt
 
 
 if __name__ == "__main__":

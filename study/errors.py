@@ -4,6 +4,7 @@ Exit codes everywhere: 0 success, 1 runtime failure, 2 bad input.
 """
 from __future__ import annotations
 
+import errno
 import unicodedata
 from dataclasses import dataclass
 
@@ -54,3 +55,22 @@ class NotImplementedYet(Exception):
     """A subcommand whose issue is not done yet. Exit code 1."""
 
     exit_code = EXIT_RUNTIME
+
+
+#: OS errors that come from the path a user gave (a name too long, a folder that cannot be written,
+#: a file where a folder should be): bad input, exit code 2. Every other OS error (a full disk, an
+#: I/O error, too many open files) is a runtime failure, exit code 1.
+INPUT_ERRNOS = frozenset({errno.ENAMETOOLONG, errno.EACCES, errno.EPERM, errno.EROFS, errno.ENOTDIR,
+                          errno.EISDIR, errno.ENOENT, errno.ELOOP, errno.EEXIST})
+
+
+def os_error_exit_code(exc: OSError) -> int:
+    """The exit code of an OS error that reached the command line (see :data:`INPUT_ERRNOS`)."""
+    return EXIT_BAD_INPUT if exc.errno in INPUT_ERRNOS else EXIT_RUNTIME
+
+
+def os_error_line(exc: OSError) -> str:
+    """One printable line naming the path(s) of an OS error and the system's reason."""
+    paths = [str(p) for p in (exc.filename, exc.filename2) if p is not None]
+    reason = exc.strerror or str(exc) or type(exc).__name__
+    return _printable(f"{' -> '.join(paths)}: {reason}" if paths else reason)

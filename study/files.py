@@ -66,17 +66,17 @@ def check_output_dir(path: str | os.PathLike, argument: str = "--out") -> Path:
     a path naming a file, or a folder that cannot be created or written, is an InputError
     naming ``argument``. Call it before any long computation."""
     out = Path(path)
-    if out.exists() and not out.is_dir():
-        raise InputError(Problem(argument, 0, 0, argument.lstrip("-").replace("-", "_"),
-                                 f"{out} exists and is not a folder"))
     try:
+        if out.exists() and not out.is_dir():
+            raise InputError(Problem(argument, 0, 0, argument.lstrip("-").replace("-", "_"),
+                                     f"{out} exists and is not a folder"))
         out.mkdir(parents=True, exist_ok=True)
         fd, probe = tempfile.mkstemp(dir=out, prefix=".write-check.")
         os.close(fd)
         os.unlink(probe)
-    except OSError as exc:
+    except (OSError, ValueError) as exc:  # ValueError: a NUL byte in the name
         raise InputError(Problem(argument, 0, 0, argument.lstrip("-").replace("-", "_"),
-                                 f"cannot write in {out}: {exc.strerror or exc}")) from None
+                                 f"cannot write in {out}: {getattr(exc, 'strerror', None) or exc}")) from None
     return out
 
 
@@ -84,11 +84,14 @@ def check_output_file(path: str | os.PathLike, argument: str = "--out") -> Path:
     """Check that the file ``path`` can be written (its folder is created if needed); a folder of
     that name, or a folder that cannot be written, is an InputError naming ``argument``."""
     target = Path(path)
-    if target.is_dir():
-        raise InputError(Problem(argument, 0, 0, argument.lstrip("-").replace("-", "_"),
-                                 f"{target} is a folder; give a file name"))
-    check_output_dir(target.parent if str(target.parent) else ".", argument)
-    if target.exists() and not os.access(target, os.W_OK):
-        raise InputError(Problem(argument, 0, 0, argument.lstrip("-").replace("-", "_"),
-                                 f"cannot write {target}: permission denied"))
+    field = argument.lstrip("-").replace("-", "_")
+    try:
+        if target.is_dir():
+            raise InputError(Problem(argument, 0, 0, field, f"{target} is a folder; give a file name"))
+        check_output_dir(target.parent if str(target.parent) else ".", argument)
+        if target.exists() and not os.access(target, os.W_OK):
+            raise InputError(Problem(argument, 0, 0, field, f"cannot write {target}: permission denied"))
+    except (OSError, ValueError) as exc:  # ValueError: a NUL byte in the name
+        raise InputError(Problem(argument, 0, 0, field, f"cannot write {target}: "
+                                                        f"{getattr(exc, 'strerror', None) or exc}")) from None
     return target

@@ -27,7 +27,10 @@ from study.surrogates.selection import default_estimators, fit_all, min_training
 from study.surrogates.validation import REL_RMSE_FORMULAS
 from study.tables import COMPLETED, read_table
 
-
+#: Most random restarts of the likelihood optimisers (each restart refits every model of every check).
+MAX_OPTIMIZER_RESTARTS = 100
+#: Largest seed (numpy's random generators take 0 .. 2**32 - 1).
+MAX_SEED = 2 ** 32 - 1
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the ``fit`` subcommand's arguments to ``parser``."""
@@ -63,10 +66,18 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"--kfold must be at least 2, not {args.kfold}")
     if args.fit_json and len(inputs) != 2:
         raise InputError(f"--fit-json draws surfaces over two inputs; --inputs names {len(inputs)}")
+    if not 0 <= args.kriging_restarts <= MAX_OPTIMIZER_RESTARTS:
+        raise InputError(Problem("--kriging-restarts", 0, 0, "kriging_restarts",
+                                 f"must be between 0 and {MAX_OPTIMIZER_RESTARTS} (got {args.kriging_restarts}): each "
+                                 f"restart refits the Kriging model for every check"))
+    if not 0 <= args.seed <= MAX_SEED:
+        raise InputError(Problem("--seed", 0, 0, "seed", f"must be between 0 and {MAX_SEED} (got {args.seed})"))
     if args.out:
         check_output_file(args.out, "--out")
+        prediction_columns(inputs, outputs)
     if args.fit_json:
         check_output_file(args.fit_json, "--fit-json")
+    points = _read_points(args.predict, inputs) if args.predict else None
 
     train = _read_completed(args.table, inputs + outputs)
     needed = min_training_points(len(inputs), args.kfold)
@@ -94,7 +105,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(accuracy_table(results, args.rel_rmse, len(train), 0 if test is None else len(test), args.kfold))
     if args.predict:
-        _write_predictions(args, inputs, results)
+        _write_predictions(args, inputs, points, results)
     if args.fit_json:
         bounds = list(zip(X.min(axis=0), X.max(axis=0)))
         document = fit_document(results, inputs, args.rel_rmse, bounds)
@@ -127,8 +138,28 @@ def accuracy_table(results: dict, rel_rmse_formula: str, n_train: int, n_test: i
     return "\n".join(lines)
 
 
-def _write_predictions(args, inputs: list[str], results: dict) -> None:
-    points = read_table(args.predict, inputs, keep_failed=True)[0]
+def _read_points(path: str, inputs: list[str]) -> np.ndarray:
+    """The points of ``--predict`` (n, len(inputs)), read before anything is fitted; a file without
+    a data row is an InputError."""
+    points = read_table(path, inputs, keep_failed=True)[0]
+    if len(points) == 0:
+        raise InputError(Problem(path, 1, 0, "", "no points to predict at: the file has a header row and no data rows"))
+    return points
+
+
+def prediction_columns(inputs: list[str], outputs: list[str]) -> list[str]:
+    """The columns of the ``--predict`` output: the inputs, then each output's mean and ``<output>_std``;
+    an input named like one of the output's columns is an InputError naming both."""
+    columns = inputs + [c for o in outputs for c in (o, f"{o}_std")]
+    clashes = sorted({c for c in columns if columns.count(c) > 1})
+    if clashes:
+        raise InputError(Problem("--inputs", 0, 0, "inputs",
+                                 f"{', '.join(clashes)}: an input named like a column of the predictions "
+                                 f"(the outputs and their <output>_std): the file would have two such columns"))
+    return columns
+
+
+def _write_predictions(args, inputs: list[str], points: np.ndarray, results: dict) -> None:
     columns, used = [points[:, i] for i in range(len(inputs))], {}
     for output, result in results.items():
         name = result["best"] if args.model in (None, "best") else args.model
@@ -137,7 +168,7 @@ def _write_predictions(args, inputs: list[str], results: dict) -> None:
         used[output] = name
     with open(args.out, "w", newline="") as f:
         writer = csv.writer(f)
-        writer.writerow(inputs + [c for o in results for c in (o, f"{o}_std")])
+        writer.writerow(prediction_columns(inputs, list(results)))
         for row in zip(*columns):
             writer.writerow(["" if math.isnan(v) else f"{v:.9g}" for v in row])
     print(f"fit: wrote {len(points)} prediction(s) to {args.out} with "

@@ -5,8 +5,9 @@ From the files of study folders alone (study.json, table.csv, test.csv and, when
 thresholds.json, passability.json, verification.json, assumptions.json, runs/*/summary.json); no
 simulation is rerun. One folder: ``report.html``, ``report.xlsx`` and ``tables/*.csv`` are written
 into it. Several folders: one combined report with all their tables, written to ``--out``
-(default: ``combined_report`` in the folders' common parent). The HTML is self-contained (inline
-CSS and SVG) and works offline.
+(default: ``combined_report`` in the folders' common parent). ``--out`` never names a folder that
+holds another study (its ``study.json``): that study's own report would be replaced. The HTML is
+self-contained (inline CSS and SVG) and works offline.
 
 ``--run RUN_DIR``: one run folder (``run-study simulate --out DIR`` or a study's ``runs/<key>/``):
 ``run_report.html`` with its seat and hull acceleration time histories, the ISO 2631-1 weighted
@@ -38,6 +39,37 @@ def default_out(dirs: list[Path]) -> Path:
     return Path(os.path.commonpath([d.resolve() for d in dirs])) / "combined_report"
 
 
+def check_report_folder(out: Path, dirs: list[Path]) -> None:
+    """Refuse to write a report into a folder that holds a study (its ``study.json``) other than
+    the one reported: a study folder's report is always its own study's. A combined report of
+    several studies goes to a folder of its own."""
+    from study.config.loader import is_file
+    from study.errors import InputError, Problem
+    from study.execution.folder import STUDY_JSON
+
+    if not is_file(out / STUDY_JSON) or (len(dirs) == 1 and _same_folder(out, dirs[0])):
+        return
+    what = "several studies" if len(dirs) > 1 else f"the study in {dirs[0]}"
+    raise InputError(Problem("--out", 0, 0, "out",
+                             f"{out} holds a study of its own ({out / STUDY_JSON}): a report of {what} would "
+                             f"replace that study's report; choose another --out (default: "
+                             f"{default_out(dirs)})"))
+
+
+def _same_folder(a: Path, b: Path) -> bool:
+    try:
+        return a.resolve() == b.resolve()
+    except (OSError, RuntimeError):
+        return False
+
+
+def _is_dir(path: Path) -> bool:
+    try:
+        return path.is_dir()
+    except (OSError, ValueError):
+        return False
+
+
 def run(args: argparse.Namespace) -> int:
     from study.errors import InputError, Problem
     from study.report.build import build_report, build_run_report
@@ -45,13 +77,17 @@ def run(args: argparse.Namespace) -> int:
     if args.run:
         if args.results:
             raise InputError(Problem("--run", 0, 0, "run", "give either study folders or --run RUN_DIR, not both"))
-        print(f"run report: {build_run_report(Path(args.run), Path(args.out) if args.out else None)}")
+        run_dir = Path(args.run)
+        if args.out or _is_dir(run_dir):  # a missing run folder: build_run_report says so
+            check_output_dir(args.out or run_dir, "--out" if args.out else "--run")
+        print(f"run report: {build_run_report(run_dir, Path(args.out) if args.out else None)}")
         return EXIT_OK
     if not args.results:
         raise InputError(Problem("RESULTS_DIR", 0, 0, "results", "give at least one study folder (or --run RUN_DIR)"))
     dirs = [Path(d) for d in args.results]
     out = Path(args.out) if args.out else default_out(dirs)
-    if args.out or out.exists() or len(dirs) > 1:  # a missing single study folder: build_report says so
+    check_report_folder(out, dirs)
+    if args.out or _is_dir(out) or len(dirs) > 1:  # a missing single study folder: build_report says so
         check_output_dir(out)
     written = build_report(dirs, out)
     print(f"report: {written['html']}")

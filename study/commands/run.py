@@ -20,7 +20,6 @@ study in the folder are removed, never shown as current.
 from __future__ import annotations
 
 import argparse
-import signal
 import sys
 import traceback
 from pathlib import Path
@@ -44,13 +43,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from study.config.loader import load_study
-    from study.execution.executors import parse_dask_address
+    from study.execution.executors import MAX_LOCAL_WORKERS, parse_dask_address
     from study.execution.folder import FolderLock
     from study.execution.runner import StudyRunError, run_study
     from study.files import check_output_dir
 
-    if args.jobs is not None and args.jobs < 1:
-        raise InputError(Problem("--jobs", 0, 0, "jobs", f"must be at least 1 (got {args.jobs})"))
+    if args.jobs is not None and not 1 <= args.jobs <= MAX_LOCAL_WORKERS:
+        raise InputError(Problem("--jobs", 0, 0, "jobs",
+                                 f"must be between 1 and {MAX_LOCAL_WORKERS} worker processes (got {args.jobs})"))
     if args.dask is not None:
         try:
             parse_dask_address(args.dask)
@@ -60,7 +60,6 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out else Path("reports") / loaded.study.name  # the name is one path part
     check_output_dir(out)
     with FolderLock(out):  # held through the fit and the report too
-        previous = signal.signal(signal.SIGTERM, _interrupt)  # a batch system's stop: like Ctrl-C
         try:
             summary = run_study(loaded, out, executor="dask" if args.dask else "processes", jobs=args.jobs,
                                 dask_address=args.dask, retry_failed=args.retry_failed, force=args.force,
@@ -68,8 +67,6 @@ def run(args: argparse.Namespace) -> int:
         except StudyRunError as exc:
             print(f"run-study run: {exc}", file=sys.stderr)
             return EXIT_RUNTIME
-        finally:
-            signal.signal(signal.SIGTERM, previous)
         print(f"study {loaded.study.name}: {summary.text()}")
         if args.no_report:
             return EXIT_OK
@@ -82,8 +79,8 @@ def _after_study(study_dir: Path) -> int:
 
     try:
         written = after_study(study_dir)
-    except InputError:
-        raise
+    except (InputError, OSError, MemoryError):
+        raise  # bad input, a full disk ...: one line from the command line, the tables kept
     except Exception:
         traceback.print_exc()
         print(f"run-study run: the study finished (tables in {study_dir}) but fitting or reporting failed",
@@ -92,6 +89,3 @@ def _after_study(study_dir: Path) -> int:
     print(f"report: {written['html']} and {written['excel']}")
     return EXIT_OK
 
-
-def _interrupt(signum, frame):
-    raise KeyboardInterrupt

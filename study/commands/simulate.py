@@ -3,13 +3,13 @@
 Writes ``DIR/timeseries.csv`` (``time_s`` and channels with the unit in the name) and
 ``DIR/summary.json`` (model size, solver settings, wall time, real-time factor, outcome, reason).
 A run that diverges or gets stuck is written with its outcome and reason: exit code 1 for
-``failed``, 0 for ``completed`` and ``not_passed`` (a vehicle that does not pass is a result).
+``failed``, 0 for ``completed`` and ``not_passed`` (a vehicle that does not pass is a result). A run
+that fails before its first sample writes no ``timeseries.csv``, and says so.
 """
 from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 
 from study.config.loader import load_run_scenario
 from study.config.scenario import RunScenario, semantic_problems
@@ -39,7 +39,8 @@ def run(args: argparse.Namespace) -> int:
     for key in ("bodies", "coordinates", "simulated_time_s", "wall_time_s", "real_time_factor"):
         if key in s:
             print(f"  {key}: {s[key]}")
-    print(f"  written: {Path(args.out) / 'timeseries.csv'}, {Path(args.out) / 'summary.json'}")
+    written = [out / name for name in ("timeseries.csv", "summary.json") if (out / name).is_file()]
+    print(f"  written: {', '.join(map(str, written))}" + ("" if result.timeseries else " (no samples recorded)"))
     return EXIT_RUNTIME if result.outcome == "failed" else EXIT_OK
 
 

@@ -181,24 +181,41 @@ def make_backend(executor: str = "processes", jobs: int | None = None, dask_addr
     if executor == "serial":
         return SerialBackend()
     if executor == "processes":
-        if jobs is not None and jobs < 1:
-            raise ValueError(f"jobs must be at least 1, not {jobs}")
+        if jobs is not None and not 1 <= jobs <= MAX_LOCAL_WORKERS:
+            raise ValueError(f"jobs must be between 1 and {MAX_LOCAL_WORKERS}, not {jobs}")
         return ProcessBackend(jobs)
     if executor == "dask":
         return DaskBackend(dask_address or f"local:{available_cores()}")
     raise ValueError(f"unknown executor {executor!r}; expected one of {', '.join(EXECUTORS)}")
 
 
+#: Schemes of a Dask scheduler address the workbench connects to (distributed's network transports).
+DASK_SCHEMES = ("tcp", "tls", "ws", "wss", "ucx")
+#: Most local worker processes (``--jobs N``, ``local:N``) a study starts: each one imports the model and
+#: simulates one run at a time.
+MAX_LOCAL_WORKERS = 256
+
+
 def parse_dask_address(address: str) -> int | None:
-    """N for ``local:N`` (N >= 1), None for a scheduler address; ``ValueError`` for a bad ``local:``."""
-    if not address.startswith("local:"):
-        if not address:
-            raise ValueError("empty Dask scheduler address")
-        return None
-    count = address[len("local:"):]
-    if not count.isdigit() or int(count) < 1:
-        raise ValueError(f"bad Dask address {address!r}: expected local:N with N >= 1 workers, or tcp://HOST:PORT")
-    return int(count)
+    """N for ``local:N`` (1 <= N <= :data:`MAX_LOCAL_WORKERS`), None for a scheduler address
+    ``SCHEME://HOST:PORT`` (a scheme of :data:`DASK_SCHEMES`, a port 1-65535); anything else is a
+    ``ValueError`` saying what is expected, before any connection is tried."""
+    expected = "expected tcp://HOST:PORT (a running scheduler) or local:N (N local workers)"
+    if address.startswith("local:"):
+        count = address[len("local:"):]
+        if not (count.isascii() and count.isdigit()) or not 1 <= int(count) <= MAX_LOCAL_WORKERS:
+            raise ValueError(f"bad Dask address {address!r}: local:N needs 1 <= N <= {MAX_LOCAL_WORKERS} workers")
+        return int(count)
+    scheme, sep, rest = address.partition("://")
+    if not sep or scheme not in DASK_SCHEMES:
+        known = ", ".join(f"{s}://" for s in DASK_SCHEMES)
+        raise ValueError(f"bad Dask address {address!r}: {expected}; the scheme is one of {known}")
+    host, colon, port = rest.rpartition(":")
+    host = host[1:-1] if host.startswith("[") and host.endswith("]") else host  # [IPv6]
+    if not colon or not host or any(c in host for c in "/?#@ ") or not (port.isascii() and port.isdigit()) \
+            or not 1 <= int(port) <= 65535:
+        raise ValueError(f"bad Dask address {address!r}: {expected}, with a host and a port 1-65535")
+    return None
 
 
 def available_cores() -> int:
