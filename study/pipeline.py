@@ -10,12 +10,10 @@ no simulation. Surrogates are fitted on completed runs only; a response that can
 """
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
 
-from study.errors import InputError, Problem
 from study.files import write_json
 from study.responses import RIDE_RESPONSES, RIDE_THRESHOLDS, SHOCK
 from study.study_kinds import KINDS, OBSTACLE, RIDE
@@ -191,15 +189,7 @@ def _completed(path: Path, inputs: list[str], response: str) -> tuple[np.ndarray
 
 
 def _read_meta(out: Path) -> dict:
-    path = out / "study.json"
-    if not path.is_file():
-        raise InputError(Problem(str(path), 0, 0, "", "not a study folder: study.json is missing"))
-    try:
-        meta = json.loads(path.read_text())
-    except ValueError as exc:
-        raise InputError(Problem(str(path), getattr(exc, "lineno", 0), getattr(exc, "colno", 0), "",
-                                 f"malformed JSON: {exc}")) from None
-    for key in ("variables", "responses"):
-        if key not in meta:
-            raise InputError(Problem(str(path), 0, 0, key, "missing in study.json"))
-    return meta
+    """study.json of the folder ``out``, checked as the report checks it (InputError otherwise)."""
+    from study.report.inputs import read_study_json
+
+    return read_study_json(out / "study.json")

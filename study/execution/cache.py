@@ -17,16 +17,25 @@ does. The folder is ``runs/<first 16 hex digits of the key>/`` and holds:
   key inside) is what marks a finished run. Keys: ``run_key``, ``outcome``, ``reason``,
   ``responses`` (name -> float; only the responses computed), ``wall_time_s``,
   ``model_version``, ``finished_utc``.
+
+Derived caches are not trusted blindly: a record that does not read is an unfinished run (run
+again), and a settled state (``<study>/settled/*.npz``, :mod:`study.vehicle.settled`) that does not
+load is removed by :func:`discard_unreadable_settled`, so the runs that need it settle again
+instead of failing on it.
 """
 from __future__ import annotations
 
 import hashlib
 import json
+import math
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from study import MODEL_VERSION
 from study.files import write_json
+from study.results import OUTCOMES
 
 SCENARIO_FILE = "scenario.json"
 RECORD_FILE = "responses.json"
@@ -68,15 +77,25 @@ def run_folder(runs_root: str | Path, key: str) -> Path:
 
 
 def read_record(folder: str | Path, key: str) -> dict | None:
-    """The finished run's record, or None when the run has not finished (no readable record,
-    or a record of another key)."""
+    """The finished run's record, or None when the run has not finished: no readable record, a
+    record of another key, or one not of the record's shape (an outcome of
+    :data:`study.results.OUTCOMES`, a text reason, numeric responses), which is run again."""
     try:
         record = json.loads((Path(folder) / RECORD_FILE).read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return None
     if not isinstance(record, dict) or record.get("run_key") != key:
         return None
+    responses = record.get("responses", {})
+    if record.get("outcome") not in OUTCOMES or not isinstance(record.get("reason", ""), str) \
+            or not isinstance(responses, dict) or not all(_is_number(v) for v in responses.values()) \
+            or not (record.get("wall_time_s") is None or _is_number(record["wall_time_s"])):
+        return None
     return record
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
 
 
 def write_record(folder: str | Path, record: dict) -> None:
@@ -98,3 +117,33 @@ def needs_run(record: dict | None, retry_failed: bool = False, force: bool = Fal
     if force or record is None:
         return True
     return retry_failed and record.get("outcome") == "failed"
+
+
+def discard_unreadable_settled(folder: str | Path) -> list[str]:
+    """Remove the settled states in ``folder`` that do not load (truncated, not an ``.npz``, arrays
+    or metadata missing, a key that is not the file's); return ``"<file>: <why>"`` for each one.
+
+    A settled state is written atomically (:func:`study.files.atomic_write`), so a file another
+    worker is writing is never seen half-written, and removing an unreadable one is always safe:
+    the next run of its key settles and stores it again."""
+    discarded = []
+    for path in sorted(Path(folder).glob("*.npz")):
+        why = _settled_problem(path)
+        if why:
+            path.unlink(missing_ok=True)
+            discarded.append(f"{path.name}: {why}")
+    return discarded
+
+
+def _settled_problem(path: Path) -> str:
+    """Why the settled state ``path`` does not load ('' when it does)."""
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            meta = json.loads(str(data["meta"]))
+            np.asarray(data["q"], dtype=float)
+    except Exception as exc:  # noqa: BLE001 (any failure to read makes the file useless: zip, npy, JSON ...)
+        return f"unreadable ({type(exc).__name__}: {exc})"
+    if not isinstance(meta, dict) or not str(meta.get("key", "")).startswith(path.stem) \
+            or not {"controller", "static"} <= set(meta):
+        return "not a settled state of its key"
+    return ""

@@ -53,11 +53,11 @@ from typing import Any, Callable, Iterator, Protocol
 
 from study import MODEL_VERSION, __version__
 from study.config.scenario import RunScenario
-from study.config.study_file import StudyFile
+from study.config.study_file import ROW_COLUMN, RUN_COLUMNS, StudyFile
 from study.doe import make_design, make_test_points
 from study.errors import InputError, Problem
-from study.execution.cache import (LOG_FILE, SCENARIO_FILE, clear_results, needs_run, read_record, run_folder,
-                                   run_key, write_record)
+from study.execution.cache import (LOG_FILE, SCENARIO_FILE, clear_results, discard_unreadable_settled, needs_run,
+                                   read_record, run_folder, run_key, write_record)
 from study.execution.executors import ExecutorLost, Task, make_backend, run_tasks
 from study.execution.adaptive_runs import ADAPTIVE_JSON
 from study.execution.folder import FolderLock, check_same_study, remove_stale_derived
@@ -168,7 +168,10 @@ def run_study(loaded: StudySource, out_dir: str | Path, executor: str = "process
     Raises :class:`~study.errors.InputError` for a point giving an invalid scenario or test points
     that do not fit in the box (before any run), a folder in use or holding another study,
     ``ValueError`` for bad executor arguments, :class:`StudyRunError` when the study cannot run;
-    KeyboardInterrupt stops the workers, keeps every finished run and propagates.
+    KeyboardInterrupt stops the workers, keeps every finished run and propagates. An ``OSError``
+    (a full disk ...) propagates too, after study.json says ``stopped`` if it still can be written:
+    every finished run is kept, and the same call resumes. Settled states that do not load are
+    discarded before the runs (:func:`study.execution.cache.discard_unreadable_settled`).
     """
     started = time.time()
     study = loaded.study
@@ -207,11 +210,9 @@ def run_study(loaded: StudySource, out_dir: str | Path, executor: str = "process
                 test = _test_points(loaded, training)
                 state.plan({"training": training, "test": test})
             state.execute(backend, list(state.runs.values()))
-        except (KeyboardInterrupt, ExecutorLost) as exc:
-            status = "interrupted" if isinstance(exc, KeyboardInterrupt) else "stopped"
-            write_json(out / STUDY_JSON, dict(provenance, status=status, executor=backend.describe(),
-                                              runs=_run_counts(state.table_keys(), state.records, state.computed,
-                                                               state.fresh)))
+        except (KeyboardInterrupt, ExecutorLost, OSError) as exc:
+            _write_status(out, provenance, "interrupted" if isinstance(exc, KeyboardInterrupt) else "stopped",
+                          backend, state)
             if isinstance(exc, ExecutorLost):
                 raise StudyRunError(str(exc)) from exc
             raise
@@ -221,19 +222,36 @@ def run_study(loaded: StudySource, out_dir: str | Path, executor: str = "process
               TEST_FILE: _table_text(study, test, keys["test"], records)}
     changed = definition_before != definition or any(
         _read_text(out / name) != text for name, text in tables.items())
-    remove_stale_derived(out, changed, getattr(loaded, "vehicle", None))
-    for name, text in tables.items():
-        write_text(out / name, text)
-    if design is not None:
-        from study.execution.adaptive_runs import adaptive_document
+    try:
+        remove_stale_derived(out, changed, getattr(loaded, "vehicle", None))
+        for name, text in tables.items():
+            write_text(out / name, text)
+        if design is not None:
+            from study.execution.adaptive_runs import adaptive_document
 
-        write_json(out / ADAPTIVE_JSON, adaptive_document(study, design, keys["training"], records), sort_keys=False)
-    counts = _run_counts(state.table_keys(), records, state.computed, state.fresh)
-    write_json(out / STUDY_JSON, dict(provenance, status="finished", runs=counts, executor=backend.describe(),
-                                      finished=_utc_now(), wall_time_s=round(time.time() - started, 3)))
+            write_json(out / ADAPTIVE_JSON, adaptive_document(study, design, keys["training"], records),
+                       sort_keys=False)
+        counts = _run_counts(state.table_keys(), records, state.computed, state.fresh)
+        write_json(out / STUDY_JSON, dict(provenance, status="finished", runs=counts, executor=backend.describe(),
+                                          finished=_utc_now(), wall_time_s=round(time.time() - started, 3)))
+    except OSError:  # a full disk ...: every run is finished and kept; the same command writes the tables
+        _write_status(out, provenance, "stopped", backend, state)
+        raise
     outcomes = {o: counts["training"][o] + counts["test"][o] for o in OUTCOMES}
     return StudyRunSummary(out, len(training), len(test), len(state.computed), len(state.runs) - len(state.computed),
                            outcomes, _failure_lines(state.table_keys(), records), time.time() - started)
+
+
+def _write_status(out: Path, provenance: dict, status: str, backend, state: "_RunState") -> None:
+    """study.json with ``status`` (interrupted | stopped) and the run counts so far; when the folder
+    cannot be written any more (a full disk), the study.json before it stays, and the error that
+    stopped the study is what the caller reports."""
+    try:
+        write_json(out / STUDY_JSON, dict(provenance, status=status, executor=backend.describe(),
+                                          runs=_run_counts(state.table_keys(), state.records, state.computed,
+                                                           state.fresh)))
+    except OSError:
+        pass
 
 
 def _test_points(loaded: StudySource, training: list[dict]) -> list[dict]:
@@ -362,12 +380,28 @@ def metrics_responses(timeseries: dict, evaluation: dict) -> dict[str, float]:
 
 
 def _default_simulate(settled_dir: Path) -> SimulateFn:
-    """:func:`study.simulate.simulate` sharing one settled state per key through ``settled_dir``."""
+    """:func:`study.simulate.simulate` sharing one settled state per key through ``settled_dir``
+    (:func:`simulate_sharing_settled`); the settled states that do not load are discarded now, and
+    said on stderr."""
     try:
-        from study.simulate import simulate
+        import study.simulate  # noqa: F401  (checked here, used in the workers)
     except ImportError as exc:
         raise StudyRunError(f"the simulation is not available (study.simulate: {exc})") from exc
-    return functools.partial(simulate, settled_dir=str(settled_dir))
+    for line in discard_unreadable_settled(settled_dir):
+        print(f"{settled_dir / line}; discarded: the runs that need it settle again", file=sys.stderr)
+    return functools.partial(simulate_sharing_settled, settled_dir=str(settled_dir))
+
+
+def simulate_sharing_settled(scenario: RunScenario, progress: bool = False, log=None,
+                             settled_dir: str | None = None) -> RunResult:
+    """:func:`study.simulate.simulate` with the settled states of ``settled_dir``, after discarding
+    (and logging) those that do not load: a damaged state is settled again, never a failed run."""
+    from study.simulate import simulate
+
+    if settled_dir is not None:
+        for line in discard_unreadable_settled(settled_dir):
+            (log.warning if hasattr(log, "warning") else print)(f"settled state {line}; discarded, settling again")
+    return simulate(scenario, progress=progress, log=log, settled_dir=settled_dir)
 
 
 def _default_responses() -> ResponsesFn:
@@ -478,7 +512,7 @@ def _table_text(study: StudyFile, points: list[dict], keys: list[str], records: 
     names = [v.name for v in study.variables]
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(["point", *names, *RESPONSE_NAMES, "outcome", "reason", "wall_time_s", "run_key"])
+    writer.writerow([ROW_COLUMN, *names, *RESPONSE_NAMES, *RUN_COLUMNS])
     for i, (point, key) in enumerate(zip(points, keys), start=1):
         record = records[key]
         responses = record.get("responses", {})

@@ -120,34 +120,82 @@ def load_study_dir(directory: str | Path) -> StudyData:
     return data
 
 
+def read_study_json(path: str | Path) -> dict:
+    """A study folder's ``study.json``, checked as :func:`load_study_dir` checks it; raises
+    InputError listing every problem (missing, unreadable, binary, malformed, ``null`` or not of the
+    shape ``run-study run`` writes)."""
+    problems: list[Problem] = []
+    meta = _read_meta(Path(path), problems)
+    if meta is None:
+        raise InputError(problems)
+    return meta
+
+
+#: Optional fields of study.json that the report and the pipeline index into, with their JSON type.
+META_OPTIONAL = {"report": dict, "design": dict, "thresholds": dict, "evaluation": dict, "package_versions": dict,
+                 "surrogates": list, "base_file": str, "model_version": str}
+
+
 def _read_meta(path: Path, problems: list[Problem]) -> dict | None:
     if not path.is_file():
         problems.append(Problem(str(path), 0, 0, "", "study.json not found: not a study folder"))
         return None
-    text = path.read_text(encoding="utf-8")
-    meta = _parse_json(path, text, problems)
-    if meta is None:
+    text = _read_text(path, problems)
+    before = len(problems)
+    meta = None if text is None else _parse_json(path, text, problems)
+    if len(problems) > before or text is None:
         return None
     if not isinstance(meta, dict):
-        problems.append(Problem(str(path), 1, 1, "", "must be a JSON object"))
+        problems.append(Problem(str(path), 1, 1, "", f"must be a JSON object (the study's provenance), not "
+                                                     f"{_json_type(meta)}"))
         return None
-    before = len(problems)
     for key, kind in (("name", str), ("study_type", str), ("variables", list), ("responses", list)):
         if key not in meta:
             problems.append(Problem(str(path), 0, 0, key, "required field missing"))
         elif not isinstance(meta[key], kind):
             problems.append(_at(path, text, key, f"must be a {kind.__name__}"))
+    for key, kind in META_OPTIONAL.items():
+        if meta.get(key) is not None and not isinstance(meta[key], kind):
+            problems.append(_at(path, text, key, f"must be a JSON {'object' if kind is dict else kind.__name__} "
+                                                 f"(or absent), not {_json_type(meta[key])}"))
     if isinstance(meta.get("study_type"), str) and meta["study_type"] not in KINDS:
         problems.append(_at(path, text, "study_type",
                             f"{meta['study_type']!r} is not one of {', '.join(STUDY_KIND_NAMES)}"))
-    for i, var in enumerate(meta.get("variables") or []):
-        if not isinstance(var, dict) or not isinstance(var.get("name"), str):
-            problems.append(_at(path, text, "variables", f"variables[{i}] needs a 'name' string",
-                                f"variables.{i}.name"))
-    for i, resp in enumerate(meta.get("responses") or []):
+    for i, var in enumerate(meta.get("variables") if isinstance(meta.get("variables"), list) else []):
+        message = _variable_problem(var)
+        if message:
+            problems.append(_at(path, text, "variables", f"variables[{i}] {message}", f"variables.{i}"))
+    for i, resp in enumerate(meta.get("responses") if isinstance(meta.get("responses"), list) else []):
         if not isinstance(resp, str):
             problems.append(_at(path, text, "responses", f"responses[{i}] must be a string", f"responses.{i}"))
+    thresholds = meta.get("thresholds")
+    if isinstance(thresholds, dict) and not all(_finite(v) for v in thresholds.values()):
+        problems.append(_at(path, text, "thresholds", "every threshold must be a finite number"))
     return meta if len(problems) == before else None
+
+
+def _variable_problem(var: Any) -> str:
+    """What is wrong with one entry of study.json ``variables`` ('' when nothing): it needs a
+    ``name``, finite ``min`` below ``max`` and ``levels`` null or a whole number of at least 2."""
+    if not isinstance(var, dict) or not isinstance(var.get("name"), str):
+        return "needs a 'name' string"
+    if not (_finite(var.get("min")) and _finite(var.get("max")) and var["min"] < var["max"]):
+        return f"({var['name']}) needs finite numbers 'min' below 'max'"
+    levels = var.get("levels")
+    if levels is not None and (isinstance(levels, bool) or not isinstance(levels, int) or levels < 2):
+        return f"({var['name']}) 'levels' must be null or a whole number of at least 2"
+    return ""
+
+
+def _finite(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def _json_type(value: Any) -> str:
+    """The JSON name of a parsed value's type (null, a list ...)."""
+    names = {type(None): "null", bool: "a boolean", int: "a number", float: "a number", str: "a string",
+             list: "a list", dict: "an object"}
+    return names.get(type(value), type(value).__name__)
 
 
 def _read_table(path: Path, meta: dict, problems: list[Problem], required: bool) -> tuple[list[str], list[Run]]:
@@ -203,7 +251,19 @@ def _parse_row(path: Path, line: int, header: list[str], row: list[str], problem
 def _read_json(path: Path, problems: list[Problem]) -> Any:
     if not path.is_file():
         return None
-    return _parse_json(path, path.read_text(encoding="utf-8"), problems)
+    text = _read_text(path, problems)
+    return None if text is None else _parse_json(path, text, problems)
+
+
+def _read_text(path: Path, problems: list[Problem]) -> str | None:
+    """The UTF-8 text of a JSON file, or None with a problem (unreadable, not text)."""
+    try:
+        return path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        problems.append(Problem(str(path), 0, 0, "", f"not a UTF-8 JSON file ({exc.reason})"))
+    except OSError as exc:
+        problems.append(Problem(str(path), 0, 0, "", f"cannot read the file: {exc.strerror or exc}"))
+    return None
 
 
 def _parse_json(path: Path, text: str, problems: list[Problem]) -> Any:

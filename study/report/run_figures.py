@@ -15,7 +15,7 @@ from study.report.inputs import Run, StudyData
 
 #: Welch segment of the PSD [s] (shorter records use their whole length): 0.5 Hz resolution.
 PSD_SEGMENT_S = 2.0
-#: Moving-average window of the instantaneous absorbed power [s].
+#: Moving-average window of the instantaneous absorbed power [s] (a shorter record: its whole length).
 POWER_WINDOW_S = 0.5
 SEAT_AXES = (("driver_az_mps2", "driver seat, vertical", "tab:blue"),
              ("gunner_az_mps2", "gunner seat, vertical", "tab:green"),
@@ -133,12 +133,13 @@ def _power_figure(ts, t, fs: float, name: str, limit_w: float | None) -> Figure:
 
     key = f"figure-run-absorbed-power-{slug(name)}"
     power = filter_oversampled(np.asarray(ts["driver_az_mps2"], float), fs, absorbed_power_sos) ** 2
-    window = max(1, int(POWER_WINDOW_S * fs))
+    window = max(1, min(int(POWER_WINDOW_S * fs), len(power)))  # a record shorter than the window: its length
+    window_s = window / fs
     moving = np.convolve(power, np.ones(window) / window, mode="same")
     running = np.cumsum(power) / np.arange(1, len(power) + 1)
     with _rc(key):
         fig, ax = _new_figure()
-        ax.plot(t, moving, lw=0.8, color="tab:orange", label=f"{POWER_WINDOW_S:g} s moving average")
+        ax.plot(t, moving, lw=0.8, color="tab:orange", label=f"{window_s:.3g} s moving average")
         ax.plot(t, running, lw=1.6, color="tab:blue", label="running mean (the index P at the end)")
         if limit_w is not None:
             ax.axhline(limit_w, color="red", ls="--", lw=1.1, label=f"limit {limit_w:g} W")
@@ -149,5 +150,5 @@ def _power_figure(ts, t, fs: float, name: str, limit_w: float | None) -> Figure:
         svg = _svg(fig, key, "driver absorbed power")
     return Figure(key, f"Driver absorbed power, {name}",
                   "The squared output of the absorbed-power filter (Pradko and Lee; input: the driver's seat vertical "
-                  f"acceleration) averaged over {POWER_WINDOW_S:g} s and from the start; the running mean at the end "
+                  f"acceleration) averaged over {window_s:.3g} s and from the start; the running mean at the end "
                   f"of the record is {running[-1]:.3g} W (evaluated from the start of the record).", svg, name)
