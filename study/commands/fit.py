@@ -19,6 +19,7 @@ import sys
 
 import numpy as np
 
+from study.config.study_file import MAX_STUDY_RUNS
 from study.errors import InputError, Problem
 from study.files import check_output_file, write_text
 from study.surrogates.document import fit_document, fit_summary
@@ -80,11 +81,16 @@ def run(args: argparse.Namespace) -> int:
     points = _read_points(args.predict, inputs) if args.predict else None
 
     train = _read_completed(args.table, inputs + outputs)
+    if len(train) > MAX_STUDY_RUNS:
+        raise InputError(Problem(args.table, 0, 0, "", f"{len(train)} usable rows: more than the {MAX_STUDY_RUNS} "
+                                                       f"runs a study may have (Kriging holds an n x n matrix)"))
     needed = min_training_points(len(inputs), args.kfold)
     if len(train) < needed:
         raise InputError(Problem(args.table, 0, 0, "", f"too few rows: {len(train)} usable, fitting {len(inputs)} "
                                                        f"input(s) with {args.kfold}-fold checks needs {needed}"))
     test = _read_completed(args.test, inputs + outputs) if args.test else None
+    if test is not None and len(test) == 0:
+        raise InputError(Problem(args.test, 1, 0, "", "no completed rows to test the surrogates on"))
     X, X_test = train[:, :len(inputs)], None if test is None else test[:, :len(inputs)]
 
     results = {}

@@ -19,8 +19,9 @@ from study.files import check_output_file, write_text
 VERIFY_SPEED_KMH = 6.0
 #: Crossing layout of the verification runs [m]: obstacle 7 m ahead, 17 m driven, 40 m of road.
 OBSTACLE_AT_M, DRIVE_M, ROAD_M = 7.0, 17.0, 40.0
-#: Widest bracket --tolerance-m may ask for [m].
-MAX_TOLERANCE_M = 1.0
+#: Narrowest and widest bracket --tolerance-m may ask for [m]: each halving of the 0.6 m starting
+#: bracket is one simulation of minutes (1 mm: ten of them).
+MIN_TOLERANCE_M, MAX_TOLERANCE_M = 0.001, 1.0
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -36,9 +37,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from study.passability import passability
 
-    if not 0 < args.tolerance_m <= MAX_TOLERANCE_M:  # NaN fails too
+    if not MIN_TOLERANCE_M <= args.tolerance_m <= MAX_TOLERANCE_M:  # NaN fails too
         raise InputError(Problem("--tolerance-m", 0, 0, "tolerance_m",
-                                 f"must be above 0 and at most {MAX_TOLERANCE_M:g} m (got {args.tolerance_m})"))
+                                 f"must be at least {MIN_TOLERANCE_M:g} m and at most {MAX_TOLERANCE_M:g} m "
+                                 f"(got {args.tolerance_m})"))
     if not 0 < args.friction <= MAX_FRICTION:
         raise InputError(Problem("--friction", 0, 0, "friction",
                                  f"must be above 0 and at most {MAX_FRICTION:g} (got {args.friction})"))

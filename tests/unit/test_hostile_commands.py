@@ -121,6 +121,27 @@ def test_fit_refuses_a_header_only_prediction_file_before_fitting(tmp_path, caps
     assert code == 2 and f"{points}:1:" in err and "no points to predict at" in err, err
 
 
+def test_fit_refuses_a_header_only_test_table_and_a_table_beyond_a_studys_size(tmp_path, capsys, monkeypatch):
+    import study.commands.fit as fit
+
+    monkeypatch.setattr(fit, "fit_all", lambda *a, **k: pytest.fail("fitting started on tables it cannot use"))
+    empty = tmp_path / "empty.csv"
+    empty.write_text("a,b,y\n")
+    code, _, err = _cli(["fit", str(_table(tmp_path / "t.csv")), "--inputs", "a,b", "--outputs", "y",
+                         "--test", str(empty)], capsys)
+    assert code == 2 and f"{empty}:1:" in err and "no completed rows to test the surrogates on" in err, err
+    code, _, err = _cli(["fit", str(_table(tmp_path / "big.csv", rows=10_001)), "--inputs", "a,b", "--outputs", "y"],
+                        capsys)
+    assert code == 2 and "10001 usable rows: more than the 10000 runs a study may have" in err, err
+
+
+def test_passability_bounds_its_bisection(capsys, monkeypatch):
+    """``--verify --tolerance-m 1e-300`` would halve its bracket by simulation a thousand times."""
+    _no_simulation(monkeypatch)
+    code, _, err = _cli(["passability", VEHICLE, "--verify", "--tolerance-m", "1e-300"], capsys)
+    assert code == 2 and "--tolerance-m" in err and "at least 0.001 m" in err, err
+
+
 def test_fit_refuses_an_input_named_like_a_prediction_column(tmp_path, capsys):
     table = tmp_path / "t.csv"
     table.write_text(_table(tmp_path / "t0.csv").read_text().replace("a,b,y", "y_std,b,y"))
