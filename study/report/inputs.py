@@ -339,9 +339,45 @@ def _read_summaries(data: StudyData) -> None:
             if not run.run_key or run.run_key in store or not path.is_file():
                 continue
             try:
-                store[run.run_key] = json.loads(path.read_text(encoding="utf-8"))
-            except (OSError, json.JSONDecodeError) as exc:
+                value = json.loads(path.read_text(encoding="utf-8"))
+            except (OSError, ValueError) as exc:  # ValueError: malformed JSON, or not UTF-8
                 data.notes.append(f"{path}: unreadable {name}, not used ({exc})")
+                continue
+            wrong = _shape_problem(value, RUN_FILE_SHAPES[name])
+            if wrong:
+                data.notes.append(f"{path}: {wrong}; not used")
+            else:
+                store[run.run_key] = value
+
+
+#: What the report reads of a run's files: the type of each field (a nested mapping: an object
+#: with those fields); a field may be absent or null. A file of another shape is noted and not used.
+_NUMBER = (int, float)
+RUN_FILE_SHAPES = {
+    "scenario.json": {"duration_s": _NUMBER, "distance_m": _NUMBER, "speed_kmh": _NUMBER, "settle_s": _NUMBER,
+                      "sample_rate_hz": _NUMBER, "solver": {"step_size_s": _NUMBER, "integrator": str,
+                                                            "arm_tilt_inertia_scale": _NUMBER},
+                      "terrain": {"type": str, "seed": int}},
+    "summary.json": {"bodies": int, "coordinates": int, "real_time_factor": _NUMBER},
+    "responses.json": {"outcome": str, "responses": dict},
+}
+
+
+def _shape_problem(value: Any, shape: dict, where: str = "") -> str:
+    """Why the parsed JSON ``value`` is not an object of ``shape`` ('' when it is)."""
+    if not isinstance(value, dict):
+        return f"{where or 'the file'} is {_json_type(value)}, not a JSON object"
+    for key, kind in shape.items():
+        field = value.get(key)
+        if field is None:
+            continue
+        if isinstance(kind, dict):
+            problem = _shape_problem(field, kind, f"{where}{key}")
+            if problem:
+                return problem
+        elif isinstance(field, bool) or not isinstance(field, kind):
+            return f"{where}{key} is {_json_type(field)}"
+    return ""
 
 
 def _at(path: Path, text: str, key: str, message: str, field_path: str | None = None) -> Problem:

@@ -141,6 +141,25 @@ def test_a_study_json_of_the_wrong_shape_is_bad_input(tmp_path, capsys, content,
     assert message in str(refused.value)
 
 
+@pytest.mark.parametrize("content", [b"null", b"[1]", b"\x89\xff\x00", b'{"solver": 2, "terrain": 5}',
+                                     b'{"settle_s": [1], "responses": [1]}', b'{"terrain": {"type": {}, "seed": []}}'],
+                         ids=["null", "list", "binary", "numbers for objects", "lists", "objects for values"])
+def test_run_files_of_the_wrong_shape_are_noted_not_used(tmp_path, capsys, content):
+    """A run's summary.json, scenario.json or responses.json that is not the object the report reads
+    (null, binary, a number where the solver block should be) raised TypeError or AttributeError
+    tracebacks in the report; such a file is now named in the report's notes and left out."""
+    from test_report_data import rows_written
+
+    study = write_wall_study(tmp_path)
+    run = study / "runs" / rows_written(study)[0]["run_key"]
+    run.mkdir(parents=True, exist_ok=True)
+    for name in ("summary.json", "scenario.json", "responses.json"):
+        (run / name).write_bytes(content)
+    code, _, _ = _cli(["report", str(study)], capsys)
+    html = (study / "report.html").read_text()
+    assert code == 0 and f"{run}/" in html and "not used" in html
+
+
 def test_the_report_of_a_short_run(tmp_path, capsys):
     """A valid ``duration_s: 0.3`` run: its report raised "x and y must have same first dimension"
     (the absorbed power's 0.5 s moving average was longer than the record)."""
