@@ -19,6 +19,9 @@ from study.files import check_output_file, write_text
 VERIFY_SPEED_KMH = 6.0
 #: Crossing layout of the verification runs [m]: obstacle 7 m ahead, 17 m driven, 40 m of road.
 OBSTACLE_AT_M, DRIVE_M, ROAD_M = 7.0, 17.0, 40.0
+#: Least shoe/ground friction of the formulas [-] (wet ice is about 0.02; at 1e-47 the wall formula's
+#: root finding fails in underflow).
+MIN_FRICTION = 0.01
 #: Narrowest and widest bracket --tolerance-m may ask for [m]: each halving of the 0.6 m starting
 #: bracket is one simulation of minutes (1 mm: ten of them).
 MIN_TOLERANCE_M, MAX_TOLERANCE_M = 0.001, 1.0
@@ -41,9 +44,9 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(Problem("--tolerance-m", 0, 0, "tolerance_m",
                                  f"must be at least {MIN_TOLERANCE_M:g} m and at most {MAX_TOLERANCE_M:g} m "
                                  f"(got {args.tolerance_m})"))
-    if not 0 < args.friction <= MAX_FRICTION:
+    if not MIN_FRICTION <= args.friction <= MAX_FRICTION:
         raise InputError(Problem("--friction", 0, 0, "friction",
-                                 f"must be above 0 and at most {MAX_FRICTION:g} (got {args.friction})"))
+                                 f"must be at least {MIN_FRICTION:g} and at most {MAX_FRICTION:g} (got {args.friction})"))
     if args.out:
         check_output_file(args.out)
     spec = load_vehicle(args.vehicle)

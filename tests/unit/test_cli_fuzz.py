@@ -1,7 +1,7 @@
 """Fuzz the command line: every subcommand with hostile option values and with mutated run, study
 and vehicle files, CSV tables and study folders. Each call must end with exit code 0 (done) or 2
 (bad input, with a message), never another code, a traceback or an exception out of ``main``, and
-within :data:`EXAMPLE_LIMIT_S`.
+within :data:`EXAMPLE_LIMIT_S` of processor time.
 
 No simulation runs: ``study.simulate.simulate`` returns a short completed run and ``run_study`` is
 a stub (so ``run`` is fuzzed with ``--no-report``; the study's own checks before any run are in
@@ -37,7 +37,8 @@ from study.cli import main  # noqa: E402
 from study.results import RunResult  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
-#: Longest time one call may take [s] (a report draws its figures: a few seconds on a loaded machine).
+#: Most processor time one call may take [s] (a report draws its figures, a fit refits every model for
+#: its checks: a few seconds each); counted in CPU time, so a loaded machine does not fail the test.
 EXAMPLE_LIMIT_S = 20.0
 #: Calls per command in the default run (``-m slow``: ten times as many).
 EXAMPLES = {"validate": 40, "schema": 15, "terrain": 15, "simulate": 40, "run": 40, "fit": 15, "metrics": 40,
@@ -55,7 +56,7 @@ class _TooSlow(Exception):
 
 
 def _alarm(signum, frame):
-    raise _TooSlow(f"a command took more than {EXAMPLE_LIMIT_S} s")
+    raise _TooSlow(f"a command took more than {EXAMPLE_LIMIT_S} s of processor time")
 
 
 def quick_simulate(scenario, progress=False, log=None, settled_dir=None) -> RunResult:
@@ -235,15 +236,15 @@ SEEN: dict[str, collections.Counter] = collections.defaultdict(collections.Count
 
 
 def _call(argv: list[str], capsys) -> int:
-    previous = signal.signal(signal.SIGALRM, _alarm)
-    signal.setitimer(signal.ITIMER_REAL, EXAMPLE_LIMIT_S)
+    previous = signal.signal(signal.SIGPROF, _alarm)
+    signal.setitimer(signal.ITIMER_PROF, EXAMPLE_LIMIT_S)
     try:
         code = main(argv)
     except SystemExit as exc:  # argparse: a value of the wrong type, a missing argument
         code = exc.code
     finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, previous)
+        signal.setitimer(signal.ITIMER_PROF, 0)
+        signal.signal(signal.SIGPROF, previous)
     out, err = capsys.readouterr()
     assert "Traceback" not in err and "Traceback" not in out, (argv, err)
     assert code in (0, 2), (argv, code, err)

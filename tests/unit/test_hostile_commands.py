@@ -135,6 +135,13 @@ def test_fit_refuses_a_header_only_test_table_and_a_table_beyond_a_studys_size(t
     assert code == 2 and "10001 usable rows: more than the 10000 runs a study may have" in err, err
 
 
+def test_passability_refuses_a_friction_its_formulas_cannot_take(capsys):
+    """Found by the command-line fuzz: ``--friction 7.4e-47`` raised "f(a) and f(b) must have
+    different signs" from the wall formula's root finding."""
+    code, _, err = _cli(["passability", VEHICLE, "--friction", "7.408801266857004e-47"], capsys)
+    assert code == 2 and "--friction" in err and "at least 0.01" in err, err
+
+
 def test_passability_bounds_its_bisection(capsys, monkeypatch):
     """``--verify --tolerance-m 1e-300`` would halve its bracket by simulation a thousand times."""
     _no_simulation(monkeypatch)
