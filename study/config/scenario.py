@@ -25,8 +25,9 @@ from study.config.vehicle import VehicleSpec
 MAX_DRIVE_S = 3600.0
 #: Fewest samples a run's driving records (a record with a time step: a rate, a spectrum, a report).
 MIN_DRIVE_SAMPLES = 2
-#: Most solver steps of a run, settling and the obstacle time limit included (28 simulated hours at
-#: the default 1/3000 s step: a typing error, e.g. ``step_size_s: 1e-9``).
+#: Most solver steps of a run, settling and the obstacle time limit included: 4.6 simulated hours at the
+#: default 1/3000 s step, above the longest run (an hour's obstacle run driven to its 7,202 s limit at
+#: 1/6000 s is 44 million); more is a typing error such as ``step_size_s: 1e-9``.
 MAX_STEPS = 50_000_000
 #: Most samples a run records (2 million rows of every channel: about 2 GB while the run holds them;
 #: an hour at the default 500 Hz is 1.8 million).
