@@ -309,10 +309,9 @@ def load_study(path: str | Path) -> LoadedStudy:
 
 def _whole_number_problems(study: StudyFile, index: int) -> list[tuple[str, str]]:
     """Why variable ``index`` of ``study``, which sets a whole-number field (a seed, a count), would
-    get fractional values: from a design other than a grid, from grid levels between whole numbers,
-    or from test points (drawn at random in the box)."""
-    from study.doe import round_value
-
+    get fractional values: from a design other than a grid, from grid levels between whole numbers
+    (whole ``min`` and ``max`` a whole number of steps apart give whole levels), or from test points
+    (drawn at random in the box)."""
     var = study.variables[index]
     problems = []
     if study.design.method != "grid":
@@ -320,13 +319,14 @@ def _whole_number_problems(study: StudyFile, index: int) -> list[tuple[str, str]
                          f"{var.path} takes whole numbers, and a {study.design.method} design gives it fractional "
                          f"values: use design method grid, with levels on whole numbers"))
     elif var.levels is not None:
-        levels = [round_value(x) for x in np.linspace(var.min, var.max, var.levels)]
-        fractional = [x for x in levels if not x.is_integer()]
-        if fractional:
+        step = (var.max - var.min) / (var.levels - 1)
+        if not (float(var.min).is_integer() and float(var.max).is_integer() and step.is_integer()):
+            levels = np.linspace(var.min, var.max, var.levels)
+            fractional = [f"{x:g}" for x in levels if not float(x).is_integer()][:3] or [f"steps of {step:g}"]
             problems.append((f"variables.{index}.levels",
                              f"{var.path} takes whole numbers; {var.levels} levels from {var.min:g} to {var.max:g} "
-                             f"fall on {', '.join(f'{x:g}' for x in fractional[:3])}"
-                             + (" ..." if len(fractional) > 3 else "")))
+                             f"fall on {', '.join(fractional)}: give whole min and max, (levels - 1) steps of a "
+                             f"whole number apart"))
     if study.test_points.count:
         problems.append(("test_points.count",
                          f"test points are drawn at random in the box, so {var.path} (whole numbers) would get "

@@ -25,12 +25,13 @@ from study.config.vehicle import VehicleSpec
 MAX_DRIVE_S = 3600.0
 #: Fewest samples a run's driving records (a record with a time step: a rate, a spectrum, a report).
 MIN_DRIVE_SAMPLES = 2
-#: Most solver steps of a run, settling and the obstacle time limit included: 4.6 simulated hours at the
-#: default 1/3000 s step, above the longest run (an hour's obstacle run driven to its 7,202 s limit at
-#: 1/6000 s is 44 million); more is a typing error such as ``step_size_s: 1e-9``.
+#: Most solver steps of a run's settling and nominal drive: 4.6 simulated hours at the default
+#: 1/3000 s step, above the longest run (an hour at 1/6000 s is 22 million); more is a typing error
+#: such as ``step_size_s: 1e-9``.
 MAX_STEPS = 50_000_000
-#: Most samples a run records (2 million rows of every channel: about 2 GB while the run holds them;
-#: an hour at the default 500 Hz is 1.8 million).
+#: Most samples of a run's nominal drive (2 million rows of every channel: about 2 GB while the run
+#: holds them; an hour at the default 500 Hz is 1.8 million, an obstacle run held at its time limit
+#: twice its nominal drive).
 MAX_SAMPLES = 2_000_000
 #: Shortest and longest settling at standstill [s]: settle_s = 0 gives no static state to start from
 #: (an IndexError); 0.01 s is 5 steps at the largest step_size_s (2e-3 s), 30 at the default.
@@ -84,7 +85,8 @@ ROAD_MARGIN_M = 10.0
 def semantic_problems(run: _RunFields) -> list[tuple[str, str]]:
     """Checks across fields, as (dotted field, message): e.g. a road shorter than the run, a drive
     too short to record or too long to run, an obstacle under the vehicle at the start
-    (:mod:`study.config.stance`), a road too large to mesh (:mod:`study.terrain.size`)."""
+    (:mod:`study.config.stance`). A road too large to mesh is refused by
+    :func:`study.terrain.build.build_terrain` before it allocates (:mod:`study.terrain.size`)."""
     problems = _size_problems(run)
     if problems:
         return problems  # the checks below would work on sizes no run can have
@@ -109,24 +111,15 @@ def semantic_problems(run: _RunFields) -> list[tuple[str, str]]:
                          f"obstacle at {position:g} m lies beyond the end of the road ({run.terrain.length_m:g} m)"))
     if isinstance(run.vehicle, VehicleSpec):
         from study.config.stance import obstacle_problems
-        from study.simulate import PAVEMENT_MARGIN_M
-        from study.terrain.size import terrain_size_problem
 
         problems += obstacle_problems(run)
-        track = run.vehicle.track  # the road a run meshes (study.simulate.build_model)
-        too_large = terrain_size_problem(run.terrain, track.pitch_m / 2,
-                                         track.gauge_m + track.width_m + 2 * PAVEMENT_MARGIN_M)
-        if too_large:
-            problems.append(("terrain.length_m", too_large))
     return problems
 
 
 def _size_problems(run: _RunFields) -> list[tuple[str, str]]:
     """The drive's length in time, samples and solver steps against :data:`MIN_DRIVE_SAMPLES`,
-    :data:`MAX_DRIVE_S`, :data:`MAX_SAMPLES` and :data:`MAX_STEPS`; an obstacle run may drive on to its
-    time limit (:func:`study.run_end.time_limit_s`), and is counted to it."""
-    from study.run_end import time_limit_s
-
+    :data:`MAX_DRIVE_S`, :data:`MAX_SAMPLES` and :data:`MAX_STEPS`, counted over the nominal drive (an
+    obstacle run that has not crossed may drive on to twice that plus its stuck time)."""
     field = "duration_s" if run.duration_s is not None else "distance_m"
     drive_s, sample_s = run.drive_time_s, 1.0 / run.sample_rate_hz
     given = (f"a drive of {drive_s:.4g} s" if run.duration_s is not None
@@ -136,17 +129,15 @@ def _size_problems(run: _RunFields) -> list[tuple[str, str]]:
     if drive_s < MIN_DRIVE_SAMPLES * sample_s:
         return [(field, f"{given}, shorter than the {MIN_DRIVE_SAMPLES} samples a run must record "
                         f"({MIN_DRIVE_SAMPLES * sample_s:g} s at {run.sample_rate_hz:g} Hz)")]
-    obstacle = hasattr(run.terrain, "start_m")
-    longest_s = time_limit_s(drive_s, run.solver.stuck_time_s) if obstacle else drive_s
-    samples = longest_s * run.sample_rate_hz
+    samples = drive_s * run.sample_rate_hz
     if samples > MAX_SAMPLES:
-        return [(field, f"{given}: at {run.sample_rate_hz:g} Hz up to {samples:,.0f} samples (to the run's time limit "
-                        f"{longest_s:.4g} s), more than the {MAX_SAMPLES:,} a run may hold")]
-    steps = (run.settle_s + longest_s) / run.solver.step_size_s
+        return [(field, f"{given}: at {run.sample_rate_hz:g} Hz {samples:,.0f} samples, more than the "
+                        f"{MAX_SAMPLES:,} a run may hold")]
+    steps = (run.settle_s + drive_s) / run.solver.step_size_s
     if steps > MAX_STEPS:
-        return [("solver.step_size_s", f"a step of {run.solver.step_size_s:g} s over {run.settle_s + longest_s:.4g} s "
-                                       f"(settling and the drive to its time limit) is {steps:,.0f} steps, more than "
-                                       f"the {MAX_STEPS:,} a run may take")]
+        return [("solver.step_size_s", f"a step of {run.solver.step_size_s:g} s over {run.settle_s + drive_s:.4g} s "
+                                       f"(settling and driving) is {steps:,.0f} steps, more than the {MAX_STEPS:,} "
+                                       f"a run may take")]
     return []
 
 
