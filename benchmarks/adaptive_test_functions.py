@@ -28,15 +28,15 @@ scatter makes about a tangency: ``benchmarks/wall_scatter.py`` gives what any de
 
 Methods, per problem and noise seed:
 
-- ``adaptive``: :func:`study.adaptive.threshold_design` with a third of the paper's runs (21 of the
+- ``adaptive``: :func:`study.design.adaptive.threshold_design` with a third of the paper's runs (21 of the
   trench's 64, 14 of the road's 40, 16 of the wall's 48 with the wall study's initial 8), batches of 2;
 - ``grid+kriging full``: the paper's design (8 x 8 and 6 x 8 grids; 40-point Latin hypercube) and the
   project's Kriging (:class:`study.surrogates.kriging.Kriging`) with the thresholds of
-  :mod:`study.thresholds`;
+  :mod:`study.surrogates.thresholds`;
 - ``grid+kriging same``: a grid of the adaptive budget (trench 3 x 7; wall 4 x 4);
 - ``lhs+kriging same``: a Latin hypercube of the adaptive budget with the same Kriging;
 - wall only, ``grid+adaptive model full`` and ``lhs+adaptive model same budget``: the adaptive
-  design's own model (:func:`study.adaptive.threshold_model`: ``ln y``, fitted noise) on the 6 x 8
+  design's own model (:func:`study.design.adaptive.threshold_model`: ``ln y``, fitted noise) on the 6 x 8
   grid and on a 16-point Latin hypercube: the design's share of the result apart from the model's.
 
 Error: per level (the trench's 8 widths, the road's 6 roughness values, the wall's 6 heights) the
@@ -64,7 +64,7 @@ from scipy.optimize import brentq
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from study.adaptive import threshold_design, threshold_model  # noqa: E402
+from study.design.adaptive import threshold_design, threshold_model  # noqa: E402
 
 TRENCH_VARIABLES = {"width_m": (2.0, 2.7), "speed_kmh": (7.2, 57.6)}
 TRENCH_LIMIT = 25.0
@@ -253,14 +253,14 @@ class Estimate:
 # -- the methods ----------------------------------------------------------------------------------
 
 def adaptive(problem: Problem, seed: int) -> Estimate:
-    """:func:`study.adaptive.threshold_design` with the problem's budget, batches of 2."""
+    """:func:`study.design.adaptive.threshold_design` with the problem's budget, batches of 2."""
     result = threshold_design(problem.evaluate(seed), problem.variables, problem.limit, "speed_kmh",
                               budget=problem.budget, batch=BATCH, seed=seed, initial=problem.initial)
     return _estimate_of(result, problem)
 
 
 def adaptive_model(problem: Problem, points: list[dict], seed: int) -> Estimate:
-    """The adaptive design's model (:func:`study.adaptive.threshold_model`) on ``points`` chosen elsewhere."""
+    """The adaptive design's model (:func:`study.design.adaptive.threshold_model`) on ``points`` chosen elsewhere."""
     result = threshold_model(points, problem.evaluate(seed)(points), problem.variables, problem.limit,
                              "speed_kmh", seed=seed)
     return _estimate_of(result, problem)
@@ -273,8 +273,8 @@ def _estimate_of(result, problem: Problem) -> Estimate:
 
 def kriging(problem: Problem, points: list[dict], seed: int) -> Estimate:
     """The project's Kriging (:class:`study.surrogates.kriging.Kriging`) of each response on
-    ``points`` and the thresholds of :mod:`study.thresholds`, as a grid study gets them."""
-    from study import thresholds as th
+    ``points`` and the thresholds of :mod:`study.surrogates.thresholds`, as a grid study gets them."""
+    from study.surrogates import thresholds as th
     from study.surrogates.kriging import Kriging
 
     names = list(problem.variables)
@@ -293,8 +293,8 @@ def kriging(problem: Problem, points: list[dict], seed: int) -> Estimate:
 
 
 def _project_convention(result, lower_bound: float):
-    """study.thresholds' result as threshold_design reports it (None: never; lower bound: already)."""
-    from study import thresholds as th
+    """study.surrogates.thresholds' result as threshold_design reports it (None: never; lower bound: already)."""
+    from study.surrogates import thresholds as th
 
     if result.status == th.ABOVE_STUDIED_RANGE:
         return None

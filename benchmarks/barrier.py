@@ -30,7 +30,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from study.config.scenario import RunScenario  # noqa: E402
 from study.config.vehicle import VehicleSpec  # noqa: E402
 from study.metrics.shock import shock_filtered  # noqa: E402
-from study.simulate import simulate  # noqa: E402
+from study.run.simulate import simulate  # noqa: E402
 
 from results_log import append_results  # noqa: E402
 

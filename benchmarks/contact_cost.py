@@ -25,7 +25,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from study.config.loader import load_run_scenario  # noqa: E402
 from study.config.scenario import RunScenario  # noqa: E402
-from study.simulate import build_model  # noqa: E402
+from study.run.simulate import build_model  # noqa: E402
 from study.vehicle.contact import ALL_FAMILIES, FAMILIES  # noqa: E402
 from study.vehicle.solver import phase_settings, solver_type  # noqa: E402
 

@@ -49,7 +49,7 @@ def run_case(case) -> dict:
 
     from study.config.scenario import RunScenario
     from study.metrics.indices import ResponseSettings, compute_responses
-    from study.simulate import simulate
+    from study.run.simulate import simulate
 
     label, terrain, speed = case
     vehicle = YAML(typ="safe").load(REFERENCE.read_text())

@@ -34,7 +34,7 @@ def main(argv=None) -> int:
     ap.add_argument("--start", type=float, default=1.0, help="evaluation start after driving starts [s]")
     ap.add_argument("--append", action="store_true", help="append the table to benchmarks/RESULTS.md")
     args = ap.parse_args(argv)
-    from study.simulate import simulate
+    from study.run.simulate import simulate
 
     base = load_run_scenario(BASE)
     terrain = base.terrain.model_copy(update={"gd_n0_m3": args.gd})

@@ -30,7 +30,7 @@ KEYS = ("y1_driver_av_mps2", "y2_driver_awz_mps2", "y3_travel_rms_m", "y4_gunner
 def run_at(rate_hz: int, duration_s: float, friction_zone_mps: float | None = None) -> dict:
     """y1-y5 and the RTF of the base run at h = 1 / ``rate_hz`` s (``friction_zone_mps``: the friction
     regularisation velocity [m/s], None: the scenario's)."""
-    from study.simulate import simulate
+    from study.run.simulate import simulate
 
     base = load_run_scenario(BASE)
     solver = {"step_size_s": 1.0 / rate_hz}

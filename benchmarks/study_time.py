@@ -25,7 +25,7 @@ sys.path.insert(0, str(REPO))
 
 from results_log import append_results  # noqa: E402
 from study.config.loader import load_study  # noqa: E402
-from study.doe import make_design, make_test_points  # noqa: E402
+from study.design.points import make_design, make_test_points  # noqa: E402
 
 STUDIES = ("uneven_road", "trench", "wall")
 
@@ -42,7 +42,7 @@ def study_plan(path: Path) -> tuple[object, list[dict], float]:
 
 def probe_rtf(loaded, probe_s: float) -> tuple[float, str]:
     """Real-time factor of the design's centre point driven for ``probe_s`` seconds."""
-    from study.simulate import simulate
+    from study.run.simulate import simulate
 
     centre = {v.name: 0.5 * (v.min + v.max) for v in loaded.study.variables}
     scenario = loaded.scenario_for(centre).model_copy(update={"duration_s": probe_s, "distance_m": None})

@@ -21,7 +21,7 @@ from ruamel.yaml import YAML
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from study.config.scenario import RunScenario  # noqa: E402
-from study.simulate import simulate  # noqa: E402
+from study.run.simulate import simulate  # noqa: E402
 
 REFERENCE = Path(__file__).resolve().parents[1] / "scenarios" / "vehicles" / "reference.yaml"
 

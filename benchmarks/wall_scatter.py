@@ -5,7 +5,7 @@ Usage: python benchmarks/wall_scatter.py [--seeds 200] [--append]
 1. The scatter of Table 10 (y5 of the full model's 6 x 8 wall grid, benchmarks/RESULTS.md,
    2026-12-15) in log space, three ways: the residual sd of a full quadratic in (height, speed)
    fitted to ln y5 by least squares (48 cells, 6 coefficients); the fitted noise of
-   :func:`study.adaptive.threshold_model` on the 48 cells (a Gaussian process of ln y5); the second
+   :func:`study.design.adaptive.threshold_model` on the 48 cells (a Gaussian process of ln y5); the second
    differences of ln y5 along speed and along height (``(a - 2b + c) / sqrt(6)`` has the sd of one
    cell's scatter where the trend is locally linear). The test function's scatter,
    ``adaptive_test_functions.WALL_LOG_SCATTER``, is their common value.
@@ -20,7 +20,7 @@ Usage: python benchmarks/wall_scatter.py [--seeds 200] [--append]
    speeds where ln y is 0.4 below and above ln 25) and to the 6 x 8 grid, over ``--seeds`` noise
    seeds: per height the fraction within 5 %, and the fraction of seeds with every height within 5 %.
 
-It also prints the thresholds :func:`study.adaptive.threshold_model` gives on Table 10 itself.
+It also prints the thresholds :func:`study.design.adaptive.threshold_model` gives on Table 10 itself.
 """
 from __future__ import annotations
 
@@ -40,7 +40,7 @@ sys.path.insert(0, str(REPO))
 sys.path.insert(0, str(REPO / "benchmarks"))
 
 import adaptive_test_functions as tf  # noqa: E402
-from study.adaptive import threshold_model  # noqa: E402
+from study.design.adaptive import threshold_model  # noqa: E402
 
 #: Table 10: y5 [m/s^2] of the wall grid at model 0.4.0, heights x speeds.
 TABLE10_HEIGHTS_M = [0.4, 0.5, 0.6, 0.7, 0.8, 0.9]
@@ -77,14 +77,14 @@ def quadratic_residual_sd() -> tuple[float, int]:
 
 
 def gaussian_process_noise_sd() -> float:
-    """The noise sd of ln y5 that :func:`study.adaptive.threshold_model` fits to the 48 cells."""
+    """The noise sd of ln y5 that :func:`study.design.adaptive.threshold_model` fits to the 48 cells."""
     points, log_y = table10_points_and_log_values()
     result = threshold_model(points, list(np.exp(log_y)), tf.WALL_VARIABLES, tf.WALL_LIMIT, "speed_kmh")
     return result.noise()["response"]["sd"]
 
 
 def table10_thresholds() -> list[tuple[float, float | None, float | None, float | None]]:
-    """``(height, threshold, low, high)`` [km/h] of :func:`study.adaptive.threshold_model` on the 48 cells."""
+    """``(height, threshold, low, high)`` [km/h] of :func:`study.design.adaptive.threshold_model` on the 48 cells."""
     points, log_y = table10_points_and_log_values()
     result = threshold_model(points, list(np.exp(log_y)), tf.WALL_VARIABLES, tf.WALL_LIMIT, "speed_kmh")
     return [(h, *(lambda t: (t.value, t.low, t.high))(result.threshold_at(height_m=h))) for h in TABLE10_HEIGHTS_M]

@@ -11,7 +11,7 @@ import importlib
 import sys
 
 from study import __version__
-from study.errors import EXIT_BAD_INPUT, EXIT_RUNTIME, InputError
+from study.shared.errors import EXIT_BAD_INPUT, EXIT_RUNTIME, InputError
 
 SUBCOMMANDS = {
     "validate": "check scenario files (run, study, vehicle) and report every problem with file:line:col",

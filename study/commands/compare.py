@@ -23,11 +23,11 @@ from typing import Callable
 
 import numpy as np
 
-from study.channels import SEATS
-from study.tables import read_csv_rows
-from study.errors import EXIT_OK, EXIT_RUNTIME, InputError, Problem
+from study.shared.channels import SEATS
+from study.shared.tables import read_csv_rows
+from study.shared.errors import EXIT_OK, EXIT_RUNTIME, InputError, Problem
 from study.commands.metrics import MAX_ACCELERATION_MPS2, MAX_TIME_S
-from study.files import check_output_dir, write_json
+from study.shared.files import check_output_dir, write_json
 
 AXES = ("ax_mps2", "ay_mps2", "az_mps2")
 WEIGHTINGS = {"ax_mps2": "Wd", "ay_mps2": "Wd", "az_mps2": "Wk"}
@@ -78,7 +78,7 @@ def compare(measured: Path, scenario: Path, *, seat: str = "driver", case_name: 
             load_scenario: Callable | None = None) -> dict | None:
     """The verification case of ``measured`` against the simulation of ``scenario``.
 
-    ``simulate`` (default ``study.simulate.simulate``) and ``load_scenario`` (default
+    ``simulate`` (default ``study.run.simulate.simulate``) and ``load_scenario`` (default
     ``study.config.loader.load_run_scenario``) can be injected. Returns None, after saying why on
     stderr, when the simulation fails. The measured record is read and checked (its rate, its
     evaluation window) before anything is simulated. Both windows start ``start_s`` into the
@@ -92,7 +92,7 @@ def compare(measured: Path, scenario: Path, *, seat: str = "driver", case_name: 
         from study.config.loader import load_run_scenario as load_scenario
     run_scenario = load_scenario(scenario)
     if simulate is None:
-        from study.simulate import simulate  # imports Exudyn: only when a simulation is asked for
+        from study.run.simulate import simulate  # imports Exudyn: only when a simulation is asked for
     result = simulate(run_scenario)
     if result.outcome == "failed":
         print(f"{scenario}: the simulation failed ({result.reason}); nothing written", file=sys.stderr)

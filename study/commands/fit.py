@@ -6,7 +6,7 @@
                   [--fit-json FIT.json]
 
 Rows whose ``outcome`` column (when there is one) is not ``completed`` are left out, and the
-number left out is said on stderr. Bad input raises :class:`study.errors.InputError` naming file,
+number left out is said on stderr. Bad input raises :class:`study.shared.errors.InputError` naming file,
 line, column and field (exit code 2).
 """
 from __future__ import annotations
@@ -19,13 +19,13 @@ import sys
 
 import numpy as np
 
-from study.errors import InputError, Problem
-from study.files import check_output_file, write_text
+from study.shared.errors import InputError, Problem
+from study.shared.files import check_output_file, write_text
 from study.surrogates.document import fit_document, fit_summary
 from study.surrogates.registry import SURROGATE_NAMES
 from study.surrogates.selection import default_estimators, fit_all, min_training_points
 from study.surrogates.validation import REL_RMSE_FORMULAS
-from study.tables import COMPLETED, read_table
+from study.shared.tables import COMPLETED, read_table
 
 
 

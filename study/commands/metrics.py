@@ -3,7 +3,7 @@
 The file is a plain comma-separated table (no quoted commas) with a header row naming the
 columns; the time column in s (uniformly sampled, >= 250 Hz), three acceleration columns in
 m/s^2 (x, y on the seat with Wd, z with Wk; gravity excluded). Other columns are ignored.
-Bad input raises :class:`study.errors.InputError`, each problem naming the CSV line (the header
+Bad input raises :class:`study.shared.errors.InputError`, each problem naming the CSV line (the header
 is line 1), the character column and the column name.
 """
 from __future__ import annotations
@@ -16,9 +16,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from study.channels import SEATS
-from study.tables import read_csv_rows
-from study.errors import EXIT_OK, InputError, Problem
+from study.shared.channels import SEATS
+from study.shared.tables import read_csv_rows
+from study.shared.errors import EXIT_OK, InputError, Problem
 from study.metrics.indices import (comfort_class, evaluation_window, first_irregular_step,
                                    sample_rate_hz, seat_indices)
 from study.metrics.weighting import check_sample_rate

@@ -13,8 +13,8 @@ import tempfile
 
 from study.config.loader import load_vehicle
 from study.config.vehicle import MAX_FRICTION
-from study.errors import InputError, Problem
-from study.files import check_output_file, write_text
+from study.shared.errors import InputError, Problem
+from study.shared.files import check_output_file, write_text
 
 VERIFY_SPEED_KMH = 6.0
 #: Crossing layout of the verification runs [m]: obstacle 7 m ahead, 17 m driven, 40 m of road.
@@ -34,7 +34,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from study.passability import passability
+    from study.answers.passability import passability
 
     if not 0 < args.tolerance_m <= MAX_TOLERANCE_M:  # NaN fails too
         raise InputError(Problem("--tolerance-m", 0, 0, "tolerance_m",
@@ -63,8 +63,8 @@ def run(args: argparse.Namespace) -> int:
 
 def _verify(spec, result, tolerance_m):
     from study.config.scenario import RunScenario
-    from study.passability import verify_limit
-    from study.simulate import simulate
+    from study.answers.passability import verify_limit
+    from study.run.simulate import simulate
 
     log = lambda m: print(m, file=sys.stderr)  # noqa: E731
     with tempfile.TemporaryDirectory(prefix="passability-settled-") as settled:  # the runs share one settled state

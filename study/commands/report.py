@@ -19,8 +19,8 @@ import argparse
 import os
 from pathlib import Path
 
-from study.errors import EXIT_OK
-from study.files import check_output_dir
+from study.shared.errors import EXIT_OK
+from study.shared.files import check_output_dir
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -39,7 +39,7 @@ def default_out(dirs: list[Path]) -> Path:
 
 
 def run(args: argparse.Namespace) -> int:
-    from study.errors import InputError, Problem
+    from study.shared.errors import InputError, Problem
     from study.report.build import build_report, build_run_report
 
     if args.run:

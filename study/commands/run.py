@@ -3,7 +3,7 @@
 Every design point and test point of the study is one simulation, cached in ``OUT/runs/<key>/``:
 a second call, after Ctrl-C or a crash, reruns only the runs that did not finish. The tables
 ``OUT/table.csv`` (training points, design order) and ``OUT/test.csv`` and the provenance
-``OUT/study.json`` are written at the end; then ``study.pipeline.after_study(OUT)`` fits the
+``OUT/study.json`` are written at the end; then ``study.answers.pipeline.after_study(OUT)`` fits the
 surrogates and writes the report, unless ``--no-report``.
 
 Runs execute in local worker processes (``--jobs N``, default one per core) or on Dask
@@ -25,7 +25,7 @@ import sys
 import traceback
 from pathlib import Path
 
-from study.errors import EXIT_OK, EXIT_RUNTIME, InputError, Problem
+from study.shared.errors import EXIT_OK, EXIT_RUNTIME, InputError, Problem
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -47,7 +47,7 @@ def run(args: argparse.Namespace) -> int:
     from study.execution.executors import parse_dask_address
     from study.execution.folder import FolderLock
     from study.execution.runner import StudyRunError, run_study
-    from study.files import check_output_dir
+    from study.shared.files import check_output_dir
 
     if args.jobs is not None and args.jobs < 1:
         raise InputError(Problem("--jobs", 0, 0, "jobs", f"must be at least 1 (got {args.jobs})"))
@@ -77,8 +77,8 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _after_study(study_dir: Path) -> int:
-    """Fit the surrogates, find the threshold speeds and build the report (study.pipeline)."""
-    from study.pipeline import after_study
+    """Fit the surrogates, find the threshold speeds and build the report (study.answers.pipeline)."""
+    from study.answers.pipeline import after_study
 
     try:
         written = after_study(study_dir)

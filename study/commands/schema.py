@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import argparse
 from study.config.schema import SCHEMA_FILES, schema_text
-from study.files import check_output_dir, write_text
+from study.shared.files import check_output_dir, write_text
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

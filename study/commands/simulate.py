@@ -13,8 +13,8 @@ from pathlib import Path
 
 from study.config.loader import load_run_scenario
 from study.config.scenario import RunScenario, semantic_problems
-from study.errors import EXIT_OK, EXIT_RUNTIME, InputError, Problem
-from study.files import check_output_dir
+from study.shared.errors import EXIT_OK, EXIT_RUNTIME, InputError, Problem
+from study.shared.files import check_output_dir
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -30,7 +30,7 @@ def run(args: argparse.Namespace) -> int:
     scenario = load_run_scenario(args.scenario)
     if args.duration_s is not None:
         scenario = with_duration(scenario, args.duration_s)
-    from study.simulate import simulate  # imports Exudyn: only when a simulation is asked for
+    from study.run.simulate import simulate  # imports Exudyn: only when a simulation is asked for
 
     result = simulate(scenario, progress=not args.quiet and sys.stderr.isatty())
     result.write(out)

@@ -12,8 +12,8 @@ from pathlib import Path
 import numpy as np
 
 from study.config.loader import load_run_scenario
-from study.errors import EXIT_OK, InputError, Problem
-from study.files import check_output_dir
+from study.shared.errors import EXIT_OK, InputError, Problem
+from study.shared.files import check_output_dir
 from study.terrain.build import Terrain, build_terrain
 
 

@@ -5,7 +5,7 @@ import argparse
 import sys
 
 from study.config.loader import validate_file
-from study.errors import EXIT_BAD_INPUT, EXIT_OK, InputError
+from study.shared.errors import EXIT_BAD_INPUT, EXIT_OK, InputError
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

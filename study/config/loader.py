@@ -27,7 +27,7 @@ from ruamel.yaml.events import AliasEvent, CollectionEndEvent, CollectionStartEv
 from study.config.scenario import RunScenario, RunScenarioFile, semantic_problems
 from study.config.study_file import StudyFile
 from study.config.vehicle import VehicleSpec
-from study.errors import InputError, Problem
+from study.shared.errors import InputError, Problem
 
 FILE_KINDS = {"run": RunScenarioFile, "study": StudyFile, "vehicle": VehicleSpec}
 #: Largest scenario file read [bytes] (the reference vehicle file is about 20 kB).

@@ -11,8 +11,8 @@ from typing import Literal, Optional
 from pydantic import Field, field_validator, model_validator
 
 from study.config.base import StrictModel
-from study.responses import PAPER_THRESHOLDS, RESPONSE_NAMES, RIDE_RESPONSES
-from study.study_kinds import STUDY_KIND_NAMES
+from study.shared.responses import PAPER_THRESHOLDS, RESPONSE_NAMES, RIDE_RESPONSES
+from study.shared.study_kinds import STUDY_KIND_NAMES
 from study.surrogates.registry import SURROGATE_NAMES
 
 #: Most runs a study may plan (training or test points): 10,000 full-model runs of 10 s are about

@@ -1,6 +1,6 @@
 """An adaptive study (``design: {method: adaptive, ...}``) run by the study runner.
 
-:func:`study.adaptive.threshold_design` chooses the points; each of its calls of ``evaluate``
+:func:`study.design.adaptive.threshold_design` chooses the points; each of its calls of ``evaluate``
 becomes runs through the runner's cache and executor (:meth:`study.execution.runner._RunState.evaluate_points`),
 and each run's record becomes a design value (:func:`design_value`): a completed run gives its
 responses, a ``not_passed`` run lies beyond every limit (the vehicle did not cross the obstacle),
@@ -20,9 +20,9 @@ from typing import Callable
 
 import numpy as np
 
-from study.adaptive import BEYOND_LIMIT, AdaptiveResult, threshold_design
+from study.design.adaptive import BEYOND_LIMIT, AdaptiveResult, threshold_design
 from study.config.study_file import ADAPTIVE_ALONG, StudyFile
-from study.doe import round_value
+from study.design.points import round_value
 
 ADAPTIVE_JSON = "adaptive.json"
 #: Runs per batch when the study file gives none: the two cores of the reference machine.

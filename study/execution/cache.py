@@ -12,7 +12,7 @@ does. The folder is ``runs/<first 16 hex digits of the key>/`` and holds:
 
 - ``scenario.json``: the resolved scenario (what was simulated);
 - ``run.log``: the run's log;
-- ``timeseries.csv``, ``summary.json``: the :class:`~study.results.RunResult`;
+- ``timeseries.csv``, ``summary.json``: the :class:`~study.run.results.RunResult`;
 - ``responses.json``: the run record, written atomically and LAST: its presence (with the full
   key inside) is what marks a finished run. Keys: ``run_key``, ``outcome``, ``reason``,
   ``responses`` (name -> float; only the responses computed), ``wall_time_s``,
@@ -26,12 +26,12 @@ from pathlib import Path
 from typing import Any
 
 from study import MODEL_VERSION
-from study.files import write_json
+from study.shared.files import write_json
 
 SCENARIO_FILE = "scenario.json"
 RECORD_FILE = "responses.json"
 LOG_FILE = "run.log"
-#: What :meth:`study.results.RunResult.write` writes.
+#: What :meth:`study.run.results.RunResult.write` writes.
 RESULT_FILES = ("timeseries.csv", "summary.json")
 
 #: Hex digits of the key used as the folder name (64 bits).

@@ -3,7 +3,7 @@
 - :class:`FolderLock`: ``<study>/study.lock`` holds the owner's ``pid``, ``host``, process start
   time, ``started_utc`` and ``command`` (JSON). It is created with ``O_CREAT | O_EXCL``, so only
   one process can own the folder; a second :class:`FolderLock` on it raises
-  :class:`~study.errors.InputError` (exit code 2) naming the owner. A lock whose owner is gone
+  :class:`~study.shared.errors.InputError` (exit code 2) naming the owner. A lock whose owner is gone
   (its pid no longer runs on this host, or runs a process started at another time: a reused pid)
   is stale and taken over; a lock held from another host is never taken over (delete the file by
   hand once that process is gone). The lock is re-entrant within one process and removed on
@@ -27,11 +27,11 @@ import time
 from datetime import datetime, timezone
 from pathlib import Path
 
-from study.errors import InputError, Problem
+from study.shared.errors import InputError, Problem
 
 LOCK_FILE = "study.lock"
 STUDY_JSON = "study.json"
-#: Files rebuilt from table.csv / test.csv by study.pipeline.after_study and the report.
+#: Files rebuilt from table.csv / test.csv by study.answers.pipeline.after_study and the report.
 TABLE_DERIVED = ("fit.json", "thresholds.json", "report.html", "report.xlsx")
 TABLE_DERIVED_DIRS = ("tables",)
 PASSABILITY_FILE = "passability.json"
@@ -226,7 +226,7 @@ def remove_stale_derived(folder: str | Path, tables_changed: bool, vehicle=None)
 def passability_matches(path: Path, vehicle) -> bool:
     """Whether ``passability.json`` was computed for this vehicle: its ``vehicle`` block (name and
     every dimension the formulas use) equals the one computed now, at the friction it records."""
-    from study.passability import passability
+    from study.answers.passability import passability
 
     try:
         stored = json.loads(path.read_text(encoding="utf-8"))["vehicle"]

@@ -10,14 +10,14 @@ Study folder (``out_dir``)::
     study.lock      while a study runs: its driver's pid and host (study.execution.folder)
 
 Both tables have the columns ``point`` (1-based row number), the design variables in study order
-(their units in their names), the responses :data:`study.responses.RESPONSE_NAMES` (empty when not computed),
+(their units in their names), the responses :data:`study.shared.responses.RESPONSE_NAMES` (empty when not computed),
 ``outcome`` (completed | failed | not_passed), ``reason``, ``wall_time_s`` (the run's time in its
 worker [s]) and ``run_key`` (the run's folder name under ``runs/``). Numbers are written with
 ``repr`` (shortest exact form), so the same study gives byte-identical tables.
 
 Responses are computed for completed runs only, except that a ``not_passed`` run (the vehicle did
 not cross the obstacle) keeps its shock peak ``y5_shock_peak_mps2`` up to the failure
-(:data:`study.responses.KEPT_WHEN_NOT_PASSED`). A failed
+(:data:`study.shared.responses.KEPT_WHEN_NOT_PASSED`). A failed
 run never has a response.
 
 An adaptive design (``design.method: adaptive``, :mod:`study.execution.adaptive_runs`) runs its
@@ -54,16 +54,16 @@ from typing import Any, Callable, Iterator, Protocol
 from study import MODEL_VERSION, __version__
 from study.config.scenario import RunScenario
 from study.config.study_file import StudyFile
-from study.doe import make_design, make_test_points
-from study.errors import InputError, Problem
+from study.design.points import make_design, make_test_points
+from study.shared.errors import InputError, Problem
 from study.execution.cache import (LOG_FILE, SCENARIO_FILE, clear_results, needs_run, read_record, run_folder,
                                    run_key, write_record)
 from study.execution.executors import ExecutorLost, Task, make_backend, run_tasks
 from study.execution.adaptive_runs import ADAPTIVE_JSON
 from study.execution.folder import FolderLock, check_same_study, remove_stale_derived
-from study.files import open_no_follow, write_json, write_text
-from study.responses import KEPT_WHEN_NOT_PASSED, RESPONSE_NAMES
-from study.results import OUTCOMES, RunResult
+from study.shared.files import open_no_follow, write_json, write_text
+from study.shared.responses import KEPT_WHEN_NOT_PASSED, RESPONSE_NAMES
+from study.run.results import OUTCOMES, RunResult
 
 TABLE_FILE = "table.csv"
 TEST_FILE = "test.csv"
@@ -156,7 +156,7 @@ def run_study(loaded: StudySource, out_dir: str | Path, executor: str = "process
 
     ``executor``: ``serial``, ``processes`` (``jobs`` workers, default one per core) or ``dask``
     (``dask_address``: ``tcp://HOST:PORT`` or ``local:N``). ``simulate_fn(scenario, progress=False,
-    log=logger) -> RunResult`` defaults to :func:`study.simulate.simulate`; ``responses_fn(timeseries,
+    log=logger) -> RunResult`` defaults to :func:`study.run.simulate.simulate`; ``responses_fn(timeseries,
     evaluation) -> {name: value}`` to :func:`metrics_responses`. Both must be module-level
     functions (they are pickled by name). ``retry_failed`` reruns failed runs, ``force`` every run.
     ``progress``: a progress bar on a terminal.
@@ -165,7 +165,7 @@ def run_study(loaded: StudySource, out_dir: str | Path, executor: str = "process
     on it is refused while this one runs, and a folder holding a study of another name is refused
     unless ``force``. A finished run is only ever replaced by the call that recomputes it.
 
-    Raises :class:`~study.errors.InputError` for a point giving an invalid scenario or test points
+    Raises :class:`~study.shared.errors.InputError` for a point giving an invalid scenario or test points
     that do not fit in the box (before any run), a folder in use or holding another study,
     ``ValueError`` for bad executor arguments, :class:`StudyRunError` when the study cannot run;
     KeyboardInterrupt stops the workers, keeps every finished run and propagates.
@@ -362,11 +362,11 @@ def metrics_responses(timeseries: dict, evaluation: dict) -> dict[str, float]:
 
 
 def _default_simulate(settled_dir: Path) -> SimulateFn:
-    """:func:`study.simulate.simulate` sharing one settled state per key through ``settled_dir``."""
+    """:func:`study.run.simulate.simulate` sharing one settled state per key through ``settled_dir``."""
     try:
-        from study.simulate import simulate
+        from study.run.simulate import simulate
     except ImportError as exc:
-        raise StudyRunError(f"the simulation is not available (study.simulate: {exc})") from exc
+        raise StudyRunError(f"the simulation is not available (study.run.simulate: {exc})") from exc
     return functools.partial(simulate, settled_dir=str(settled_dir))
 
 

@@ -25,14 +25,14 @@ from study.metrics.absorbed_power import absorbed_power_frequency, absorbed_powe
 from study.metrics.shock import SHOCK_LIMIT_MPS2, shock_peak
 from study.metrics.travel import travel_rms_psd, travel_rms_time
 from study.metrics.weighting import band_weighted_rms, weight_signal
-from study.responses import PAPER_THRESHOLDS, SHOCK
+from study.shared.responses import PAPER_THRESHOLDS, SHOCK
 
 COMFORT_FACTORS = (1.0, 1.0, 1.0)
 HEALTH_FACTORS = (1.4, 1.4, 1.0)
 METHODS = ("time", "band")
 TIME_STEP_REL_TOL = 0.01
 
-#: The paper's limit of each response (study.responses).
+#: The paper's limit of each response (study.shared.responses).
 THRESHOLDS = PAPER_THRESHOLDS
 
 #: ISO 2631-1 Annex C comfort reactions with non-overlapping classes: each class ends at the

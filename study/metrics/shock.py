@@ -20,11 +20,11 @@ import numpy as np
 from scipy import signal
 
 from study.metrics.weighting import filter_oversampled
-from study.responses import PAPER_THRESHOLDS, SHOCK
+from study.shared.responses import PAPER_THRESHOLDS, SHOCK
 
 SHOCK_CUTOFF_HZ = 30.0
 SHOCK_FILTER_ORDER = 4
-#: The paper's y5 limit [m/s^2] (study.responses).
+#: The paper's y5 limit [m/s^2] (study.shared.responses).
 SHOCK_LIMIT_MPS2 = PAPER_THRESHOLDS[SHOCK]
 SHOCK_LIMIT_2G_MPS2 = 2.5 * 9.80665
 

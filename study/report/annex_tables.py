@@ -89,7 +89,7 @@ BUILT_IN_ASSUMPTIONS = (
     ("Obstacle run outcome", "completed only when the rear of the track is past the obstacle's last edge "
      "and the vehicle moves; bounced or rolled back 1 m, or not across at twice the nominal driving time "
      "plus the stuck time: not passed", "assumed",
-     "the rules of study/run_end.py; the clock alone never completes an obstacle run"),
+     "the rules of study/run/end_rules.py; the clock alone never completes an obstacle run"),
     ("Road run length needed", "7 s evaluated (8 s driven, from 1 s; the paper's study files): y1, y2 within "
      "1.5 % and y4 within 4 % of a 10 s window; the suspension travel y3 scatters by up to 15 % between windows",
      "numerical",

@@ -14,13 +14,13 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 from study import __version__
-from study.errors import InputError
+from study.shared.errors import InputError
 from study.report import (adaptive_section, annex_tables, figures, headline, paper_side, run_figures, study_tables,
                           threshold_tables)
 from study.report.inputs import StudyData, load_study_dir
 from study.report.tables import Table, write_csv
-from study.responses import ABSORBED_POWER, PAPER_THRESHOLDS
-from study.tables import read_timeseries
+from study.shared.responses import ABSORBED_POWER, PAPER_THRESHOLDS
+from study.shared.tables import read_timeseries
 
 #: Paper tables, the report section each belongs to, and what it needs.
 PAPER_TABLES = {
@@ -122,7 +122,7 @@ def build_run_report(run_dir: Path, out_dir: Path | None = None) -> Path:
     Returns the path. Raises InputError when the folder or its timeseries.csv is missing or unreadable."""
     import json
 
-    from study.errors import Problem
+    from study.shared.errors import Problem
     from study.report.html import write_html
 
     run_dir = Path(run_dir)

@@ -6,7 +6,7 @@ test when any of :func:`smoke_reasons` holds; the reasons are the workbench's ow
 (benchmarks/RESULTS.md): road runs shorter than :data:`ROAD_RUN_S` leave y1, y2 more than 1.5 %
 and y3 up to 15 % from a 10 s window; fewer than :data:`MIN_TEST_POINTS` test points make R² a
 number of little weight (not for an adaptive design: its answer is the threshold with the band of
-its Gaussian process, study.adaptive, and the paper's adaptive studies have no test points); a
+its Gaussian process, study.design.adaptive, and the paper's adaptive studies have no test points); a
 quadratic response surface of two variables has 6 coefficients, and fewer than
 :data:`MIN_TRAINING_POINTS` training points leave it (and its Q²) barely determined; a step above
 the default 1/3000 s or a scaled arm inertia lowers the seat indices by 3-5 %.

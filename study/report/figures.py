@@ -23,7 +23,7 @@ from study.report.study_tables import SPEED
 from study.report.threshold_tables import limit_text, ride_entry, ride_limits, speed_range
 from study.report.roughness import AXIS_FACTOR, AXIS_UNIT, ROUGHNESS_NAMES, mark_classes
 from study.report.tables import display_unit, label_of, short_of, unit_of, variable_label
-from study.responses import SHOCK
+from study.shared.responses import SHOCK
 from study.surrogates.registry import BY_NAME as SURROGATES, SURROGATE_NAMES, label as model_label
 
 #: Marker and colour of a surrogate that study.surrogates.registry does not know.
@@ -260,7 +260,7 @@ OUTCOME_STYLES = {"completed": dict(marker="o", color="tab:green", label="passed
 def pass_fail_figure(data: StudyData) -> Figure | None:
     """The obstacle grid as a map: every training run at its speed and size, marked by outcome, with
     the geometric limits of passability.json drawn across (the kind's ``passability_limits``,
-    study.study_kinds). None for a study whose kind has no geometric limits."""
+    study.shared.study_kinds). None for a study whose kind has no geometric limits."""
     sizes = [v for v in data.variables if v != SPEED]
     if not data.kind.passability_limits or len(sizes) != 1 or SPEED not in data.variables:
         return None

@@ -12,7 +12,7 @@ from study.report.tables import Cell, Table, cell, quantity_column, short_of, te
 from study.report.threshold_tables import (
     limit_text, ride_entry, ride_limits, selected_model, speed_cells, speed_range, speed_text, speed_value,
 )
-from study.responses import SHOCK
+from study.shared.responses import SHOCK
 from study.surrogates.registry import label as model_label, short_label as model_short_label
 
 

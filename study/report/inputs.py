@@ -4,7 +4,7 @@ A study folder (written by ``run-study run``) holds ``study.json`` and ``table.c
 ``test.csv``, ``fit.json``, ``thresholds.json``, ``passability.json``, ``verification.json``,
 ``assumptions.json`` (optional) and ``runs/<run_key>/summary.json``, ``scenario.json``,
 ``responses.json`` (and ``timeseries.csv``, read by study.report.run_figures). Every problem found is
-collected and raised together as one :class:`~study.errors.InputError`, each naming the file,
+collected and raised together as one :class:`~study.shared.errors.InputError`, each naming the file,
 line, column and field.
 """
 from __future__ import annotations
@@ -16,10 +16,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from study.tables import read_csv_rows
-from study.errors import InputError, Problem
-from study.results import OUTCOMES
-from study.study_kinds import KINDS, STUDY_KIND_NAMES, StudyKind
+from study.shared.tables import read_csv_rows
+from study.shared.errors import InputError, Problem
+from study.run.results import OUTCOMES
+from study.shared.study_kinds import KINDS, STUDY_KIND_NAMES, StudyKind
 OPTIONAL_JSON = ("fit", "thresholds", "passability", "verification", "assumptions")
 #: Columns of table.csv and test.csv that are text, not numbers.
 TEXT_COLUMNS = ("outcome", "reason", "run_key")
@@ -74,7 +74,7 @@ class StudyData:
 
     @property
     def kind(self) -> StudyKind:
-        """The study's kind (study.study_kinds): its tables, labels and threshold speeds."""
+        """The study's kind (study.shared.study_kinds): its tables, labels and threshold speeds."""
         return KINDS[self.study_type]
 
     @property

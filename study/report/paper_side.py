@@ -12,8 +12,8 @@ from collections import Counter
 from study.report.annex_tables import PAPER_PASSABILITY, PASSABILITY_LABELS
 from study.report.inputs import StudyData
 from study.report.tables import Cell, Column, Table, cell, text_column
-from study.responses import RESPONSES, SHOCK
-from study.study_kinds import KINDS, PAPER_KINDS
+from study.shared.responses import RESPONSES, SHOCK
+from study.shared.study_kinds import KINDS, PAPER_KINDS
 from study.surrogates.registry import short_label as model_short_label
 
 #: The size variables of the paper's obstacle studies, as its trench and wall numbers name them.

@@ -1,4 +1,4 @@
-"""What an engineer looks at in one run, from its ``timeseries.csv`` (channels of study.simulate):
+"""What an engineer looks at in one run, from its ``timeseries.csv`` (channels of study.run.simulate):
 seat and hull vertical acceleration against time, the ISO 2631-1 weighted PSD of the driver's seat,
 the road-wheel loads and the driver's absorbed power.
 

@@ -1,5 +1,5 @@
 """The paper's result tables built from one study folder: Tables 1, 6, 9, 10, 14-17 (their numbers
-by kind of study in study.study_kinds) and the test points (threshold speeds:
+by kind of study in study.shared.study_kinds) and the test points (threshold speeds:
 study.report.threshold_tables). Each builder returns a :class:`~study.report.tables.Table`, or
 None when the folder lacks its data (the caller then says so in the report).
 """
@@ -10,7 +10,7 @@ from study.report.tables import (
     Cell, Chart, Column, RunMarks, Table, cell, metric_column, quantity_column, short_of, text_column, variable_column,
     variable_label,
 )
-from study.responses import COMFORT_RESPONSE, SHOCK
+from study.shared.responses import COMFORT_RESPONSE, SHOCK
 from study.surrogates.registry import SURROGATE_NAMES
 from study.surrogates.registry import label as model_label, short_label as model_short_label
 

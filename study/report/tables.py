@@ -16,11 +16,11 @@ from pathlib import Path
 from typing import Any
 
 from study.report.inputs import Run, StudyData
-from study.responses import RESPONSES
+from study.shared.responses import RESPONSES
 
 MISSING_TEXT = "—"
 
-#: Labels of the quantities the workbench knows (the responses' from study.responses); others get
+#: Labels of the quantities the workbench knows (the responses' from study.shared.responses); others get
 #: their name without the unit suffix.
 LABELS = {
     "speed_kmh": "Speed",
@@ -37,7 +37,7 @@ UNIT_SUFFIXES = (
     ("_hz", "Hz"), ("_kg", "kg"), ("_deg", "°"), ("_rad", "rad"), ("_nm", "N m"), ("_pa", "Pa"),
     ("_w", "W"), ("_s", "s"), ("_n", "N"), ("_m", "m"),
 )
-#: Quantities shown in another unit than their name's (the responses' ``shown_in``, study.responses):
+#: Quantities shown in another unit than their name's (the responses' ``shown_in``, study.shared.responses):
 #: name -> (factor, unit, key of the shown column, the name with the shown unit for suffix). The
 #: suspension travel y3 (metres in the tables of runs) reads best in millimetres.
 DISPLAY_UNITS = {r.name: (*r.shown_in, f"{r.name.rsplit('_', 1)[0]}_{r.shown_in[1]}") for r in RESPONSES if r.shown_in}

@@ -14,7 +14,7 @@ from study.report.tables import (
     Cell, Chart, Column, Table, cell, display_unit, label_of, quantity_column, short_of, text_column, variable_column,
     variable_label,
 )
-from study.responses import SHOCK
+from study.shared.responses import SHOCK
 from study.surrogates.registry import label as model_label, short_label as model_short_label
 
 SPEED = "speed_kmh"

@@ -2,7 +2,7 @@
 and what it can do.
 
 ``band_from_std``: the model's ``predict(X, return_std=True)`` is the band of its threshold
-speeds (the mean +- ``study.pipeline.K_SIGMA`` standard deviations). Only Kriging's is: its
+speeds (the mean +- ``study.answers.pipeline.K_SIGMA`` standard deviations). Only Kriging's is: its
 posterior std is the model's own uncertainty. The response surface's OLS std treats the lack of
 fit as random scatter and the RBF network has none (NaN), so their band is the spread of their
 k-fold refits (:func:`study.surrogates.validation.fold_models`).

@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from study.channels import SEATS
+from study.shared.channels import SEATS
 from study.vehicle import geometry
 from study.vehicle.builder import GRAVITY_MPS2, Body, VehicleModel
 from study.vehicle.exu import exu

@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from study.files import atomic_write
+from study.shared.files import atomic_write
 
 #: half length of the footprint whose ground triangles enter the key [m] (the vehicle is about 7 m long)
 FOOTPRINT_HALF_LENGTH_M = 5.0

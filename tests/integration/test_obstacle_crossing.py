@@ -20,7 +20,7 @@ pytestmark = pytest.mark.slow
 
 
 def _crossing(name: str, **terrain):
-    from study.simulate import simulate
+    from study.run.simulate import simulate
 
     scenario = load_run_scenario(REPO / "scenarios" / "checks" / f"{name}.yaml")
     return simulate(scenario.model_copy(update={"terrain": scenario.terrain.model_copy(update=terrain)}))
@@ -36,7 +36,7 @@ def test_crossing_outcome(name, size, outcome):
     result = _crossing(name, **size)
     assert result.outcome == outcome, result.reason
     if outcome == "not_passed":
-        held = result.reason.partition("; ")[2]   # where the vehicle is held (study.crossing)
+        held = result.reason.partition("; ")[2]   # where the vehicle is held (study.run.crossing)
         assert ("trench" if "width_m" in size else "wall") in held, result.reason
 
 

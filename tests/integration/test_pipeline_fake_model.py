@@ -12,7 +12,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "unit"))
 from test_runner_support import fake_responses, fake_simulate, fake_study  # noqa: E402
 
 from study.execution.runner import run_study  # noqa: E402
-from study.pipeline import after_study  # noqa: E402
+from study.answers.pipeline import after_study  # noqa: E402
 
 
 def test_study_to_report(tmp_path):

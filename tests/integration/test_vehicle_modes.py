@@ -37,7 +37,7 @@ def test_free_decay_frequency(mode):
 def _settled_model(solver: dict):
     """The full model after 0.2 s of settling with ``solver`` settings (driving not started)."""
     from study.config.scenario import RunScenario
-    from study.simulate import _Run
+    from study.run.simulate import _Run
 
     sc = RunScenario.model_validate(dict(vehicle=YAML(typ="safe").load(REFERENCE.read_text()),
                                          terrain={"type": "flat", "length_m": 40.0}, speed_kmh=1.0,

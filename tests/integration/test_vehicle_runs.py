@@ -9,7 +9,7 @@ import pytest
 from ruamel.yaml import YAML
 
 from study.config.scenario import RunScenario
-from study.simulate import CHANNELS, simulate
+from study.run.simulate import CHANNELS, simulate
 
 REFERENCE = Path(__file__).resolve().parents[2] / "scenarios" / "vehicles" / "reference.yaml"
 

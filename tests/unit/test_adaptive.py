@@ -1,4 +1,4 @@
-"""Adaptive threshold designs (study.adaptive) on test functions with known threshold curves.
+"""Adaptive threshold designs (study.design.adaptive) on test functions with known threshold curves.
 
 The test functions are those of benchmarks/adaptive_test_functions.py (which also compares with
 grid + Kriging): a trench-like shock peak that rises then falls with speed, with 3 % seeded
@@ -20,7 +20,7 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
 import adaptive_test_functions as tf  # noqa: E402
 
-from study.adaptive import BEYOND_LIMIT, MIN_DISTANCE, threshold_design  # noqa: E402
+from study.design.adaptive import BEYOND_LIMIT, MIN_DISTANCE, threshold_design  # noqa: E402
 
 #: The issue's accuracy: 5 % of the speed range.
 TOLERANCE_PCT = 5.0

@@ -1,4 +1,4 @@
-"""Scatter in adaptive threshold designs (study.adaptive): the fitted noise, the log model, the
+"""Scatter in adaptive threshold designs (study.design.adaptive): the fitted noise, the log model, the
 thresholds of the median on the wall-like test function of benchmarks/adaptive_test_functions.py
 (Table 10's trend with its log-normal scatter, sd 0.30 of ln y5).
 """
@@ -14,7 +14,7 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
 import adaptive_test_functions as tf  # noqa: E402
 
-from study.adaptive import threshold_design, threshold_model  # noqa: E402
+from study.design.adaptive import threshold_design, threshold_model  # noqa: E402
 
 VARIABLES = {"width_m": (0.0, 1.0), "speed_kmh": (10.0, 50.0)}
 #: Points of the synthetic noise checks: a 12 x 12 grid.

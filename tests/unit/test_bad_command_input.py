@@ -14,7 +14,7 @@ import pytest
 
 from study.cli import main
 from study.commands import compare as cmp
-from study.results import RunResult
+from study.run.results import RunResult
 
 REPO = Path(__file__).resolve().parents[2]
 VEHICLE = str(REPO / "scenarios" / "vehicles" / "reference.yaml")
@@ -31,12 +31,12 @@ def _cli(args: list[str], capsys) -> tuple[int, str]:
 
 def _no_simulation(monkeypatch):
     """Any simulation started fails the test: the checks must come first."""
-    import study.simulate
+    import study.run.simulate
 
     def refuse(*args, **kwargs):
         raise AssertionError("a simulation started before the input was checked")
 
-    monkeypatch.setattr(study.simulate, "simulate", refuse)
+    monkeypatch.setattr(study.run.simulate, "simulate", refuse)
 
 
 def _not_a_folder(tmp_path: Path) -> str:

@@ -1,10 +1,10 @@
-"""The channel table (study.channels): one value per name, or a clear error, never a shifted column."""
+"""The channel table (study.shared.channels): one value per name, or a clear error, never a shifted column."""
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
-from study.channels import CHANNELS, Sample, read
+from study.shared.channels import CHANNELS, Sample, read
 
 
 def sample(wheels_per_side: int) -> Sample:
@@ -33,7 +33,7 @@ def test_another_wheel_count_is_an_error_not_a_shifted_column():
 
 
 def test_every_recorded_seat_has_its_position_in_the_vehicle_file_and_keeps_its_column_names():
-    from study.channels import CHANNELS, SEATS
+    from study.shared.channels import CHANNELS, SEATS
     from study.config.vehicle import Seats
 
     assert all(f"{seat}_m" in Seats.model_fields for seat in SEATS)

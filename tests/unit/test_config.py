@@ -12,7 +12,7 @@ import pytest
 from study.cli import main
 from study.config.loader import load_run_scenario, load_study, read_yaml
 from study.config.schema import SCHEMA_FILES, schema_text
-from study.errors import InputError
+from study.shared.errors import InputError
 
 REPO = Path(__file__).resolve().parents[2]
 SHIPPED = sorted((REPO / "scenarios").rglob("*.yaml"))

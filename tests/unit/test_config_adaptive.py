@@ -8,7 +8,7 @@ import pytest
 
 from study.cli import main
 from study.config.loader import load_study
-from study.errors import InputError
+from study.shared.errors import InputError
 
 GRID = "design:\n  method: grid\n"
 

@@ -4,7 +4,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from study.crossing import far_wall_strike, far_wall_track_depth, hull_outline_xz, stop_diagnosis
+from study.run.crossing import far_wall_strike, far_wall_track_depth, hull_outline_xz, stop_diagnosis
 from study.terrain.obstacles import ObstacleInfo, VerticalFace
 
 PAD_R = 0.03

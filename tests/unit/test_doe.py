@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from study.config.study_file import StudyFile
-from study.doe import MIN_TEST_DISTANCE, make_design, make_test_points, round_value, unique_points
+from study.design.points import MIN_TEST_DISTANCE, make_design, make_test_points, round_value, unique_points
 
 
 def _study(method="grid", samples=None, seed=0, test_count=10, test_seed=3, levels=(8, 8)) -> StudyFile:

@@ -1,5 +1,5 @@
 """A half-round obstacle study gets rated speeds per obstacle height through the path a wall study
-takes (study.pipeline, study.study_kinds), and its report shows them; a synthetic table, no simulation."""
+takes (study.answers.pipeline, study.shared.study_kinds), and its report shows them; a synthetic table, no simulation."""
 from __future__ import annotations
 
 import csv
@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from test_report_data import _columns, _grid_rows, _meta, _write_csv
 
-from study.pipeline import after_study, fit_study, threshold_document
+from study.answers.pipeline import after_study, fit_study, threshold_document
 
 HEIGHTS = [0.1, 0.2, 0.3, 0.4]
 SPEEDS = [10.0, 17.5, 25.0, 32.5, 40.0]

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from study.commands import metrics
-from study.errors import EXIT_BAD_INPUT, InputError
+from study.shared.errors import EXIT_BAD_INPUT, InputError
 from study.metrics.absorbed_power import absorbed_power_coefficient
 from study.metrics.weighting import analog_response
 

@@ -10,7 +10,7 @@ import pytest
 
 from study.cli import main
 from study.config.loader import load_vehicle
-from study.passability import (passability, static_method_m, vehicle_dimensions, verify_limit, wall_stage1_bound_m,
+from study.answers.passability import (passability, static_method_m, vehicle_dimensions, verify_limit, wall_stage1_bound_m,
                                wall_stage1_m, wall_stage2_m)
 
 REPO = Path(__file__).resolve().parents[2]

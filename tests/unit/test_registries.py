@@ -1,5 +1,5 @@
-"""The registries of responses (study.responses), surrogates (study.surrogates.registry) and study
-kinds (study.study_kinds) agree with the code that reads them: the study-file schema, the report's
+"""The registries of responses (study.shared.responses), surrogates (study.surrogates.registry) and study
+kinds (study.shared.study_kinds) agree with the code that reads them: the study-file schema, the report's
 units, the estimators and the terrains."""
 from __future__ import annotations
 
@@ -14,8 +14,8 @@ from study.config.schema import schema_text
 from study.config.study_file import StudyFile
 from study.config.terrain import TerrainSpec
 from study.report.tables import unit_of
-from study.responses import BY_NAME, COMFORT_RESPONSE, KEPT_WHEN_NOT_PASSED, RESPONSES, RIDE_RESPONSES, SHOCK
-from study.study_kinds import KINDS, STUDY_KIND_NAMES
+from study.shared.responses import BY_NAME, COMFORT_RESPONSE, KEPT_WHEN_NOT_PASSED, RESPONSES, RIDE_RESPONSES, SHOCK
+from study.shared.study_kinds import KINDS, STUDY_KIND_NAMES
 from study.surrogates.registry import SURROGATE_NAMES, SURROGATES
 from study.surrogates.selection import default_estimators
 

@@ -14,7 +14,7 @@ import test_runner_adaptive as adaptive  # noqa: E402
 import test_runner_support as fake  # noqa: E402
 
 from study.execution.runner import run_study  # noqa: E402
-from study.pipeline import after_study  # noqa: E402
+from study.answers.pipeline import after_study  # noqa: E402
 from study.report.build import build_report  # noqa: E402
 
 

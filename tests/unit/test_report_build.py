@@ -11,7 +11,7 @@ from test_report_data import write_road_study, write_timeseries, write_wall_stud
 
 from study.cli import main
 from study.commands.report import default_out
-from study.errors import InputError
+from study.shared.errors import InputError
 from study.report.build import build_report
 
 OPTIONAL = ("test.csv", "fit.json", "thresholds.json", "passability.json", "verification.json", "assumptions.json")
@@ -95,7 +95,7 @@ def test_run_report_of_one_run_folder(tmp_path, capsys):
     import numpy as np
 
     from study.metrics.absorbed_power import absorbed_power_time
-    from study.tables import read_timeseries
+    from study.shared.tables import read_timeseries
 
     run = tmp_path / "run"
     run.mkdir()

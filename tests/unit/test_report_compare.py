@@ -14,9 +14,9 @@ from test_report_data import write_road_study
 import study.commands.simulate  # noqa: F401  (imported before a test patches the loader: it binds load_run_scenario)
 from study.cli import main
 from study.commands import compare as cmp
-from study.errors import InputError
+from study.shared.errors import InputError
 from study.report.build import build_report
-from study.results import RunResult
+from study.run.results import RunResult
 
 FS = 500.0
 
@@ -110,7 +110,7 @@ def test_verification_json_replaces_a_case_of_the_same_name(tmp_path):
 
 def test_cli_writes_verification_json_that_the_report_shows(tmp_path, monkeypatch, capsys):
     scenario, simulate, _ = _fake_simulation()
-    monkeypatch.setitem(sys.modules, "study.simulate", types.SimpleNamespace(simulate=simulate))
+    monkeypatch.setitem(sys.modules, "study.run.simulate", types.SimpleNamespace(simulate=simulate))
     monkeypatch.setattr("study.config.loader.load_run_scenario", lambda path: scenario)
     study = write_road_study(tmp_path)
     (study / "verification.json").unlink()

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from study.errors import InputError
+from study.shared.errors import InputError
 from study.report.inputs import load_study_dir
 
 ROAD_RESPONSES = ["y1_driver_av_mps2", "y2_driver_awz_mps2", "y3_travel_rms_m", "y4_gunner_av_mps2"]
@@ -347,7 +347,7 @@ def test_bad_number_in_table_csv_names_its_cell(tmp_path):
 
 @pytest.mark.parametrize("content, said", [(b"point,width_m\x00\n", "NUL bytes"), (b"\xff\xfe\x00\x01", "UTF-8")])
 def test_binary_table_csv_is_bad_input_not_a_traceback(tmp_path, content, said):
-    """The report reads its tables through study/tables.py: a binary table.csv is a problem naming the
+    """The report reads its tables through study/shared/tables.py: a binary table.csv is a problem naming the
     file (it raised UnicodeDecodeError from csv.reader before)."""
     d = write_trench_study(tmp_path)
     (d / "table.csv").write_bytes(content)
@@ -386,8 +386,8 @@ def built_reports(tmp_path_factory) -> dict[str, dict]:
 
 
 def test_table_starting_with_a_blank_line_is_named_as_such(tmp_path):
-    """study/tables.py: a blank first line is not called an empty file."""
-    from study.tables import read_csv_rows
+    """study/shared/tables.py: a blank first line is not called an empty file."""
+    from study.shared.tables import read_csv_rows
 
     path = tmp_path / "t.csv"
     path.write_text("\npoint,width_m\n1,2.0\n")

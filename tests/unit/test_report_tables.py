@@ -119,7 +119,7 @@ def test_threshold_figure_draws_a_band_that_does_not_hold_the_estimate():
     from types import SimpleNamespace
 
     from study.report.figures import threshold_figure
-    from study.study_kinds import KINDS
+    from study.shared.study_kinds import KINDS
 
     rows = [{"width_m": 2.5, "speed_kmh": None, "status": "below_studied_range", "limit": 25.0},
             {"width_m": 2.6, "speed_kmh": 10.66, "status": "within_range", "limit": 25.0,

@@ -1,9 +1,9 @@
-"""The obstacle-run end rules (study.run_end): completed only when the whole track is past the
+"""The obstacle-run end rules (study.run.end_rules): completed only when the whole track is past the
 obstacle and moving; bounced/rolled back and the time limit end a run not_passed with the place."""
 import numpy as np
 import pytest
 
-from study.run_end import ObstacleWatch, obstacle_end_x_m, rear_of_track_x_m, time_limit_s
+from study.run.end_rules import ObstacleWatch, obstacle_end_x_m, rear_of_track_x_m, time_limit_s
 from study.terrain.obstacles import ObstacleInfo
 
 PITCH = 0.1335

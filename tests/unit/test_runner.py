@@ -207,8 +207,8 @@ def test_an_unfinished_run_folder_is_rerun(tmp_path, counter):
 
 
 def test_a_missing_simulation_is_a_runtime_error(tmp_path, monkeypatch):
-    monkeypatch.setitem(sys.modules, "study.simulate", None)
-    with pytest.raises(StudyRunError, match="study.simulate"):
+    monkeypatch.setitem(sys.modules, "study.run.simulate", None)
+    with pytest.raises(StudyRunError, match="study.run.simulate"):
         run_study(fake.fake_study(), tmp_path, executor="serial", responses_fn=fake.fake_responses)
 
 
@@ -243,7 +243,7 @@ def fake_cli(monkeypatch, counter):
     def after_study(study_dir):
         calls.append(study_dir)
         return {"html": study_dir / "report.html", "excel": study_dir / "report.xlsx"}
-    monkeypatch.setitem(sys.modules, "study.pipeline", types.SimpleNamespace(after_study=after_study))
+    monkeypatch.setitem(sys.modules, "study.answers.pipeline", types.SimpleNamespace(after_study=after_study))
     return calls
 
 
@@ -260,7 +260,7 @@ def test_cli_runs_the_study_then_the_report_step(tmp_path, fake_cli, capsys):
 def test_cli_reports_a_failing_report_step_as_a_runtime_failure(tmp_path, fake_cli, monkeypatch, capsys):
     def broken(study_dir):
         raise RuntimeError("no fit")
-    monkeypatch.setitem(sys.modules, "study.pipeline", types.SimpleNamespace(after_study=broken))
+    monkeypatch.setitem(sys.modules, "study.answers.pipeline", types.SimpleNamespace(after_study=broken))
     assert main(["run", "fake.yaml", "--out", str(tmp_path), "--quiet"]) == 1
     assert "fitting or reporting failed" in capsys.readouterr().err
 
@@ -281,13 +281,13 @@ def test_cli_without_the_simulation_exits_1(tmp_path, monkeypatch, capsys):
     import study.config.loader
 
     monkeypatch.setattr(study.config.loader, "load_study", lambda path: fake.fake_study())
-    monkeypatch.setitem(sys.modules, "study.simulate", None)
+    monkeypatch.setitem(sys.modules, "study.run.simulate", None)
     assert main(["run", "fake.yaml", "--out", str(tmp_path), "--quiet"]) == 1
     assert "simulation is not available" in capsys.readouterr().err
 
 
 def test_test_points_that_cannot_be_placed_are_bad_input(tmp_path):
-    from study.errors import InputError
+    from study.shared.errors import InputError
 
     study = fake.fake_study(test_count=0)
     study.study.variables[0].levels = 100

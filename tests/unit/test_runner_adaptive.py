@@ -21,7 +21,7 @@ import test_runner_support as fake  # noqa: E402
 from study.config.study_file import StudyFile  # noqa: E402
 from study.execution.adaptive_runs import design_value  # noqa: E402
 from study.execution.runner import run_study  # noqa: E402
-from study.results import RunResult  # noqa: E402
+from study.run.results import RunResult  # noqa: E402
 
 LIMIT = 2.5
 #: The fake shock peak is the sine's largest sample: 250 Hz samples of a 2 Hz sine reach 1 to 1e-3.
@@ -107,7 +107,7 @@ def test_an_adaptive_study_runs_its_batches_and_writes_the_curve(tmp_path, count
     assert info["status"] == "finished" and info["design"]["method"] == "adaptive"
     assert info["runs"]["training"]["completed"] == 12
     # and on through the surrogates, the thresholds and the report
-    from study.pipeline import after_study
+    from study.answers.pipeline import after_study
 
     written = after_study(tmp_path, log=lambda message: None)
     assert {"fit", "thresholds", "html"} <= set(written)
@@ -162,7 +162,7 @@ def test_the_batches_run_through_worker_processes_with_the_same_points(tmp_path,
 
 
 def test_make_design_refuses_an_adaptive_study():
-    from study.doe import make_design
+    from study.design.points import make_design
 
     with pytest.raises(ValueError, match="an adaptive design has no fixed points"):
         make_design(adaptive_study().study)

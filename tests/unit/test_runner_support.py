@@ -26,7 +26,7 @@ from study.config.loader import load_vehicle, set_dotted
 from study.config.scenario import RunScenario
 from study.config.study_file import StudyFile
 from study.config.vehicle import VehicleSpec
-from study.results import RunResult
+from study.run.results import RunResult
 
 REFERENCE_VEHICLE = os.path.join(os.path.dirname(__file__), "..", "..", "scenarios", "vehicles", "reference.yaml")
 

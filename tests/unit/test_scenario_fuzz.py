@@ -1,6 +1,6 @@
 """Fuzz the scenario loader and validator: mutated run, study and vehicle files (values replaced by
 hostile ones, keys deleted or added, bytes inserted or cut) are either valid or refused with
-:class:`~study.errors.InputError` problems naming the file, never another exception, and each one
+:class:`~study.shared.errors.InputError` problems naming the file, never another exception, and each one
 is decided within :data:`EXAMPLE_LIMIT_S`.
 
 The default run tries about 950 files in roughly 20 s; ``-m slow`` tries ten times as many."""
@@ -21,7 +21,7 @@ from hypothesis import strategies as st  # noqa: E402
 from ruamel.yaml import YAML  # noqa: E402
 
 import study.config.loader as loader  # noqa: E402
-from study.errors import InputError, Problem  # noqa: E402
+from study.shared.errors import InputError, Problem  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 #: Longest time one file may take to be validated or refused [s].

@@ -19,9 +19,9 @@ import pytest
 sys.path.insert(0, str(Path(__file__).parent))
 import test_runner_support as fake  # noqa: E402
 
-from study.errors import InputError  # noqa: E402
+from study.shared.errors import InputError  # noqa: E402
 from study.execution.runner import execute_run, run_study  # noqa: E402
-from study.pipeline import after_study  # noqa: E402
+from study.answers.pipeline import after_study  # noqa: E402
 
 HERE = str(Path(__file__).parent)
 LOCK_FILE = "study.lock"
@@ -33,9 +33,9 @@ DRIVER = """
 import sys
 sys.path.insert(0, {here!r})
 import test_runner_support as fake
-from study.errors import InputError
+from study.shared.errors import InputError
 from study.execution.runner import run_study
-from study.pipeline import after_study
+from study.answers.pipeline import after_study
 try:
     run_study(fake.fake_study(), {out!r}, executor="processes", jobs={jobs}, simulate_fn=fake.fake_simulate,
               responses_fn=fake.fake_responses, progress=False)
@@ -182,7 +182,7 @@ def test_a_folder_of_another_study_is_refused_unless_forced(tmp_path):
 
 
 def test_a_smaller_second_study_leaves_no_surface_threshold_or_passability_of_the_first(tmp_path):
-    from study.passability import passability
+    from study.answers.passability import passability
 
     run_study(fake.fake_study(), tmp_path, executor="serial", **COMMON)
     after_study(tmp_path, log=lambda m: None)
@@ -216,7 +216,7 @@ def _report_text(folder: Path) -> str:
 
 
 def test_a_passability_of_the_same_vehicle_is_kept(tmp_path):
-    from study.passability import passability
+    from study.answers.passability import passability
 
     run_study(fake.fake_study(), tmp_path, executor="serial", **COMMON)
     verified = passability(fake.make_vehicle())
@@ -257,7 +257,7 @@ def test_workers_die_with_a_killed_driver(tmp_path):
 
 
 def test_result_files_honour_the_umask(tmp_path):
-    from study.files import write_json
+    from study.shared.files import write_json
 
     previous = os.umask(0o027)
     try:

@@ -8,7 +8,7 @@ import pytest
 from scipy.stats import qmc
 
 from study.commands import fit
-from study.errors import InputError
+from study.shared.errors import InputError
 
 HEADER = ["run", "speed_kmh", "gd_n0_m3", "y1_driver_av_mps2", "y3_travel_rms_m", "outcome"]
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from study.commands import terrain as terrain_command
-from study.errors import InputError
+from study.shared.errors import InputError
 
 REFERENCE_VEHICLE = Path(__file__).resolve().parents[2] / "scenarios" / "vehicles" / "reference.yaml"
 

@@ -8,7 +8,7 @@ import pytest
 from study.surrogates.prsm import ResponseSurface
 from study.surrogates.rbfnn import RBFNetwork
 from study.surrogates.validation import fold_models
-from study.thresholds import (ABOVE_STUDIED_RANGE, BELOW_STUDIED_RANGE, RIDE_THRESHOLDS, WITHIN_RANGE,
+from study.surrogates.thresholds import (ABOVE_STUDIED_RANGE, BELOW_STUDIED_RANGE, RIDE_THRESHOLDS, WITHIN_RANGE,
                               obstacle_document, obstacle_rated_speeds, ride_document, ride_limited_speeds,
                               speeds_by_model, threshold_speed)
 

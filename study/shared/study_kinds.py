@@ -2,10 +2,10 @@
 how its threshold speeds are computed and which of the paper's tables and figures it gives.
 
 - a road study (``road``) gives ride-limited speeds: per road roughness, the lowest speed at which
-  a ride index y1..y4 reaches its limit (:func:`study.thresholds.ride_limited_speeds`);
+  a ride index y1..y4 reaches its limit (:func:`study.surrogates.thresholds.ride_limited_speeds`);
 - an obstacle study (``trench``, ``wall``, ``half_round``, ``trapezoid``) gives rated speeds: per
   obstacle size (trench width, wall or obstacle height), the speed at which the shock peak y5
-  reaches its limit (:func:`study.thresholds.obstacle_rated_speeds`), and a speed x size grid of y5;
+  reaches its limit (:func:`study.surrogates.thresholds.obstacle_rated_speeds`), and a speed x size grid of y5;
 - ``other`` gives neither: its training points and surrogates only.
 
 The paper (a 2020 study of high-speed tracked vehicles) has a road, a trench and a wall study; their

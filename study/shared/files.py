@@ -9,7 +9,7 @@ import tempfile
 from pathlib import Path
 from typing import IO, Any, Callable
 
-from study.errors import InputError, Problem
+from study.shared.errors import InputError, Problem
 
 
 def current_umask() -> int:

@@ -93,6 +93,6 @@ def read(sample: Sample) -> list[float]:
         values = list(reader(sample))
         if len(values) != len(names):
             raise ValueError(f"channels {names[0]}..{names[-1]}: {len(values)} values for {len(names)} names "
-                             f"(study/channels.py names {len(WHEELS)} road wheels a side)")
+                             f"(study/shared/channels.py names {len(WHEELS)} road wheels a side)")
         row += values
     return row

@@ -1,6 +1,6 @@
 """When an obstacle run ends, and with what outcome: the vehicle crossed, or where and why it did not.
 
-Pure geometry and bookkeeping, no Exudyn: :mod:`study.simulate` feeds :class:`ObstacleWatch` the
+Pure geometry and bookkeeping, no Exudyn: :mod:`study.run.simulate` feeds :class:`ObstacleWatch` the
 state at every check (hull CoM distance driven, forward speed, the shoes' world positions) and
 raises the stop it returns. Road and flat runs have no obstacle and end on their nominal driving
 time, as before.
@@ -18,7 +18,7 @@ The rules (issue [impacts]):
 - **time limit**: the run has not crossed at twice its nominal driving time plus the stuck time:
   ``not_passed``, naming the limit and how far the rear of the track is from the obstacle's end.
 
-The stuck, tipped and far-wall rules stay where they are (:mod:`study.simulate`); they apply to
+The stuck, tipped and far-wall rules stay where they are (:mod:`study.run.simulate`); they apply to
 every run.
 """
 from __future__ import annotations

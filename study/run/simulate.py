@@ -7,17 +7,17 @@ safe in a worker process. The run is two phases, each with its end condition:
   of a run with the same settling key (:mod:`study.vehicle.settled`);
 - **drive**: the settled state is given the target speed (hull, wheels and track in steady motion)
   and driven under the speed controller: a road run for the scenario's driving time, an obstacle
-  run until it has crossed or is held (:mod:`study.run_end`: completed only when the whole track is
+  run until it has crossed or is held (:mod:`study.run.end_rules`: completed only when the whole track is
   past the obstacle and moving, never on the clock alone).
 
-The stop rules are a list of small checks (:mod:`study.run_checks`), the recorded signals one table
-of readers (:mod:`study.channels`, conventions there). The timeseries cover the driving phase
+The stop rules are a list of small checks (:mod:`study.run.checks`), the recorded signals one table
+of readers (:mod:`study.shared.channels`, conventions there). The timeseries cover the driving phase
 only: ``time_s`` starts at 0 when driving starts (``settle_s`` is in the summary). Failures end the
 run early with the timeseries truncated there: ``failed`` for divergence, a solver error, pad
 penetration beyond the limit or a shoe off the pavement (the model is no longer valid);
 ``not_passed`` for stuck (hung on an obstacle, no traction), tipped, a hull that hit a trench's far
 wall below its edge, bounced or rolled back, or an obstacle not crossed in its time limit; a
-not_passed reason ends with where the vehicle is held (:mod:`study.crossing`).
+not_passed reason ends with where the vehicle is held (:mod:`study.run.crossing`).
 """
 from __future__ import annotations
 
@@ -29,11 +29,11 @@ import time
 import numpy as np
 
 from study import MODEL_VERSION
-from study.channels import CHANNELS, Sample, read
-from study.crossing import hull_outline_xz
-from study.results import RunResult
-from study.run_checks import CheckState, RunContext, drive_checks, first_stop, settle_checks
-from study.run_end import ObstacleWatch
+from study.shared.channels import CHANNELS, Sample, read
+from study.run.crossing import hull_outline_xz
+from study.run.results import RunResult
+from study.run.checks import CheckState, RunContext, drive_checks, first_stop, settle_checks
+from study.run.end_rules import ObstacleWatch
 
 __all__ = ["CHANNELS", "PAVEMENT_MARGIN_M", "simulate"]
 
@@ -56,7 +56,7 @@ def simulate(scenario, progress: bool = False, log=None, settled_dir=None) -> Ru
     """Simulate one :class:`~study.config.scenario.RunScenario`; never raises.
 
     ``progress``: show a tqdm bar over simulated time; ``log``: a ``logging.Logger`` or a callable
-    taking one message string; None logs to the ``study.simulate`` logger. ``settled_dir``: a
+    taking one message string; None logs to the ``study.run.simulate`` logger. ``settled_dir``: a
     folder of settled states (:mod:`study.vehicle.settled`): the run starts driving from a stored
     state of its key instead of settling, or stores the state it settled to.
     """
@@ -236,7 +236,7 @@ class _Settle:
 class _Drive:
     """Phase 2: the settled state given the target speed, driven under the speed controller. A road run
     ends at the scenario's driving time; an obstacle run when it has crossed or is held
-    (:class:`~study.run_end.ObstacleWatch`), at the latest at its time limit (not_passed)."""
+    (:class:`~study.run.end_rules.ObstacleWatch`), at the latest at its time limit (not_passed)."""
 
     name = "drive"
 

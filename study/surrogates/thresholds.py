@@ -21,7 +21,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from study.metrics.shock import SHOCK_LIMIT_MPS2
-from study.responses import RIDE_THRESHOLDS
+from study.shared.responses import RIDE_THRESHOLDS
 
 WITHIN_RANGE = "within_range"
 ABOVE_STUDIED_RANGE = "above_studied_range"

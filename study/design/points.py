@@ -16,7 +16,7 @@ Designs (``design.method`` of the study file):
   scrambled, ``rng=numpy.random.default_rng(seed)``): each variable's range is cut into
   ``samples`` equal strata and every stratum holds exactly one point.
 - ``random``: ``samples`` points uniform in the box (``numpy.random.default_rng(seed)``).
-- ``adaptive``: no fixed points; :mod:`study.adaptive` chooses them batch by batch while the study
+- ``adaptive``: no fixed points; :mod:`study.design.adaptive` chooses them batch by batch while the study
   runs (:mod:`study.execution.adaptive_runs`), so :func:`make_design` refuses it.
 
 Test points are uniform random in the box (``numpy.random.default_rng(test_points.seed)``),

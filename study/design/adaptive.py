@@ -82,7 +82,7 @@ grid of other values is at most ``tolerance`` x the range of ``along`` at two su
 Determinism: the same arguments and the same values returned by ``evaluate`` give the same points
 in the same order (seeded design, seeded restarts, ties broken by grid order), so an interrupted
 study replayed through a cache proposes the same next points. Values in a point are rounded to
-:data:`study.doe.SIGNIFICANT_DIGITS` significant digits, as the other designs'.
+:data:`study.design.points.SIGNIFICANT_DIGITS` significant digits, as the other designs'.
 
 Units: those of the variables' names (``speed_kmh`` in km/h, ``width_m`` in m); responses in their
 own units, limits in the same.
@@ -102,10 +102,10 @@ from sklearn.exceptions import ConvergenceWarning
 from sklearn.gaussian_process import GaussianProcessRegressor
 from sklearn.gaussian_process.kernels import RBF, ConstantKernel, WhiteKernel
 
-from study.doe import round_value
+from study.design.points import round_value
 from study.surrogates.data import single_threaded_blas
 from study.surrogates.kriging import AMPLITUDE_BOUNDS, JITTER, LENGTH_SCALE_BOUNDS
-from study.thresholds import ABOVE_STUDIED_RANGE, BELOW_STUDIED_RANGE, threshold_speed
+from study.surrogates.thresholds import ABOVE_STUDIED_RANGE, BELOW_STUDIED_RANGE, threshold_speed
 
 #: The value ``evaluate`` returns for a point known to lie beyond the limit without a response value.
 BEYOND_LIMIT = math.inf
@@ -649,7 +649,7 @@ def _from_unit(bounds: dict[str, tuple[float, float]], unit_row: np.ndarray) -> 
 
 
 def _as_value(result, lower_bound: float) -> float | None:
-    """A study.thresholds result in this module's convention: None when not reached in the range,
+    """A study.surrogates.thresholds result in this module's convention: None when not reached in the range,
     the lower bound when already reached there."""
     if result.status == ABOVE_STUDIED_RANGE:
         return None

@@ -4,7 +4,7 @@
 ``fit.json`` (surrogate accuracy and surfaces), ``thresholds.json`` (ride-limited or
 obstacle-rated speeds from the best model of each response, every surrogate's under ``by_model``;
 roads at the ISO 8608 class means in the range too; which of them the study's kind says,
-:mod:`study.study_kinds`) and the HTML/Excel report. It reruns
+:mod:`study.shared.study_kinds`) and the HTML/Excel report. It reruns
 no simulation. Surrogates are fitted on completed runs only; a response that cannot be fitted
 (too few completed runs, constant values) is skipped with its reason printed, never guessed.
 """
@@ -15,11 +15,11 @@ from pathlib import Path
 
 import numpy as np
 
-from study.errors import InputError, Problem
-from study.files import write_json
-from study.responses import RIDE_RESPONSES, RIDE_THRESHOLDS, SHOCK
-from study.study_kinds import KINDS, OBSTACLE, RIDE
-from study.tables import read_table
+from study.shared.errors import InputError, Problem
+from study.shared.files import write_json
+from study.shared.responses import RIDE_RESPONSES, RIDE_THRESHOLDS, SHOCK
+from study.shared.study_kinds import KINDS, OBSTACLE, RIDE
+from study.shared.tables import read_table
 from study.terrain.iso8608 import ROAD_CLASS_GD_N0_M3
 
 SPEED_INPUT = "speed_kmh"
@@ -62,7 +62,7 @@ def write_passability(out: Path, meta: dict) -> bool:
     computed for another vehicle is replaced."""
     from study.config.loader import load_run_file, resolve_vehicle
     from study.execution.folder import passability_matches
-    from study.passability import passability
+    from study.answers.passability import passability
 
     target = out / "passability.json"
     base = meta.get("base_file")
@@ -107,7 +107,7 @@ def fit_study(out: Path, meta: dict, inputs: list[str], log=print) -> dict:
 
 
 def threshold_document(meta: dict, inputs: list[str], fits: dict) -> dict | None:
-    """``thresholds.json`` as the study's kind computes it (:mod:`study.study_kinds`): ride-limited
+    """``thresholds.json`` as the study's kind computes it (:mod:`study.shared.study_kinds`): ride-limited
     speeds per roughness (road) or rated speeds per obstacle size (trench, wall, half-round,
     trapezoid); None for a kind without thresholds, without a speed variable or without the
     fitted responses they need."""
@@ -152,7 +152,7 @@ class _ThresholdInputs:
     def ride_limited(self) -> dict | None:
         """Per roughness (RIDE_TABLE_ROWS over the range and the ISO 8608 class means in it), each
         fitted ride index's threshold speed and the ride-limited speed."""
-        from study import thresholds as th
+        from study.surrogates import thresholds as th
 
         fitted = [r for r in RIDE_RESPONSES if r in self.fits]
         if not fitted:
@@ -170,7 +170,7 @@ class _ThresholdInputs:
     def rated(self) -> dict | None:
         """Per obstacle size (the levels of the size variable, else RIDE_TABLE_ROWS over its range),
         the speed at which the shock peak y5 reaches its limit."""
-        from study import thresholds as th
+        from study.surrogates import thresholds as th
 
         if SHOCK not in self.fits:
             return None

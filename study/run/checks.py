@@ -1,7 +1,7 @@
 """The stop rules of a run, as a list of small checks (no Exudyn).
 
-Every ``solver.check_interval_s`` the run (:mod:`study.simulate`) builds a :class:`CheckState` and
-asks each check in turn; the first that returns a :class:`~study.run_end.Stop` ends the run. Checks
+Every ``solver.check_interval_s`` the run (:mod:`study.run.simulate`) builds a :class:`CheckState` and
+asks each check in turn; the first that returns a :class:`~study.run.end_rules.Stop` ends the run. Checks
 also keep the measurements they make (penetration, lateral shoe offset, far-wall depth) in the
 run's ``stats``. The order is the order of precedence:
 
@@ -11,10 +11,10 @@ run's ``stats``. The order is the order of precedence:
 4. :class:`ShoeOffset` (measurement only): shoes' lateral offset from their track centreline;
 5. :class:`Tipped` (not_passed): roll or pitch beyond ``solver.tip_limit_deg``;
 6. driving only: :class:`FarWall` (not_passed: hull into a trench's far wall below its edge),
-   :class:`Crossing` (obstacle runs: crossed, bounced/rolled back, time limit; :mod:`study.run_end`),
+   :class:`Crossing` (obstacle runs: crossed, bounced/rolled back, time limit; :mod:`study.run.end_rules`),
    :class:`Stuck` (not_passed: below the stuck speed for ``solver.stuck_time_s``).
 
-A not_passed reason ends with where the vehicle is held (:func:`study.crossing.stop_diagnosis`).
+A not_passed reason ends with where the vehicle is held (:func:`study.run.crossing.stop_diagnosis`).
 """
 from __future__ import annotations
 
@@ -23,8 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from study.crossing import far_wall_strike, far_wall_track_depth, stop_diagnosis
-from study.run_end import ObstacleWatch, Stop
+from study.run.crossing import far_wall_strike, far_wall_track_depth, stop_diagnosis
+from study.run.end_rules import ObstacleWatch, Stop
 
 
 @dataclass
@@ -130,7 +130,7 @@ class Tipped:
 
 
 class FarWall:
-    """A hull that hits a trench's far wall below its edge (:func:`study.crossing.far_wall_strike`)."""
+    """A hull that hits a trench's far wall below its edge (:func:`study.run.crossing.far_wall_strike`)."""
 
     def __init__(self, ctx: RunContext):
         self.ctx = ctx
@@ -149,7 +149,7 @@ class FarWall:
 
 
 class Crossing:
-    """Obstacle runs: the :class:`~study.run_end.ObstacleWatch` decides completed, bounced/rolled back, time limit."""
+    """Obstacle runs: the :class:`~study.run.end_rules.ObstacleWatch` decides completed, bounced/rolled back, time limit."""
 
     def __init__(self, ctx: RunContext, watch: ObstacleWatch):
         self.ctx, self.watch = ctx, watch

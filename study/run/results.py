@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from study.files import atomic_write, write_json
+from study.shared.files import atomic_write, write_json
 
 OUTCOMES = ("completed", "failed", "not_passed")
 
@@ -62,7 +62,7 @@ class RunResult:
         """Read a run folder written by :meth:`write`."""
         d = Path(directory)
         summary = json.loads((d / "summary.json").read_text())
-        from study.tables import read_timeseries
+        from study.shared.tables import read_timeseries
 
         csv = d / "timeseries.csv"
         ts = read_timeseries(csv) if csv.exists() else {}

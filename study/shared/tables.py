@@ -5,7 +5,7 @@
   that is not UTF-8 text, NUL bytes or no header row is an InputError naming the file;
 - :func:`read_table`: named columns of a study table as floats, rows whose ``outcome`` is not
   ``completed`` left out (``run-study fit``, the pipeline's fit);
-- :func:`read_timeseries`: a run's ``timeseries.csv`` (written by :class:`study.results.RunResult`).
+- :func:`read_timeseries`: a run's ``timeseries.csv`` (written by :class:`study.run.results.RunResult`).
 """
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from study.errors import InputError, Problem
+from study.shared.errors import InputError, Problem
 
 COMPLETED = "completed"
 #: Largest magnitude of a table value [in its unit]: the surrogates square and multiply the inputs
