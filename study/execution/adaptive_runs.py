@@ -20,8 +20,10 @@ from typing import Callable
 
 import numpy as np
 
-from study.design.adaptive import BEYOND_LIMIT, AdaptiveResult, threshold_design
 from study.config.study_file import ADAPTIVE_ALONG, StudyFile
+from study.design.adaptive import threshold_design
+from study.design.adaptive_model import BEYOND_LIMIT
+from study.design.adaptive_result import AdaptiveResult
 from study.design.points import round_value
 
 ADAPTIVE_JSON = "adaptive.json"

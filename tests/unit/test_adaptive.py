@@ -20,7 +20,9 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
 import adaptive_test_functions as tf  # noqa: E402
 
-from study.design.adaptive import BEYOND_LIMIT, MIN_DISTANCE, threshold_design  # noqa: E402
+from study.design.adaptive import threshold_design  # noqa: E402
+from study.design.adaptive_candidates import MIN_DISTANCE  # noqa: E402
+from study.design.adaptive_model import BEYOND_LIMIT  # noqa: E402
 
 #: The issue's accuracy: 5 % of the speed range.
 TOLERANCE_PCT = 5.0
