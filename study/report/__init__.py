@@ -1,4 +1,5 @@
-"""HTML and Excel reports of study folders (``run-study report``; API: :func:`study.report.build.build_report`).
+"""HTML and Excel reports of a study folder or one run (``run-study report``; :func:`study.report.build.build_report`).
+Imported by `study.answers` (after a study) and `study.commands` (``report``).
 
 - :mod:`~study.report.inputs`: read and check a study folder;
 - :mod:`~study.report.tables`: the table model (columns, cells, marks, display units) and its CSV form;
