@@ -38,7 +38,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--retry-failed", action="store_true", help="rerun the runs whose outcome was failed")
     parser.add_argument("--force", action="store_true",
                         help="rerun every run, ignoring the cache; also takes over a folder holding another study")
-    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("--quiet", action="store_true",
+                        help="no progress: no bar on a terminal, no line per finished run otherwise")
     parser.add_argument("--no-report", action="store_true", help="write the tables only; no fitting, no report")
 
 

@@ -60,6 +60,7 @@ from study.execution.cache import (LOG_FILE, SCENARIO_FILE, clear_results, needs
                                    run_key, write_record)
 from study.execution.executors import ExecutorLost, Task, make_backend, run_tasks
 from study.execution.adaptive_runs import ADAPTIVE_JSON
+from study.execution.progress import StudyProgress
 from study.execution.folder import FolderLock, check_same_study, remove_stale_derived
 from study.files import open_no_follow, write_json, write_text
 from study.responses import KEPT_WHEN_NOT_PASSED, RESPONSE_NAMES
@@ -125,9 +126,17 @@ class StudyRunSummary:
 
 @dataclass
 class _Run:
+    """One planned run: its key, folder and scenario, and ``where`` it stands (table, point, design
+    values) for the progress lines."""
+
     key: str
     folder: Path
     scenario: RunScenario
+    where: str = ""
+
+
+#: How the progress lines name the point of a table (an adaptive design's batches are not numbered).
+POINT_NAMES = {"training": "training point", "test": "test point", "batch": "design point"}
 
 
 def _owning_the_folder(run: Callable[..., StudyRunSummary]) -> Callable[..., StudyRunSummary]:
@@ -159,7 +168,8 @@ def run_study(loaded: StudySource, out_dir: str | Path, executor: str = "process
     log=logger) -> RunResult`` defaults to :func:`study.simulate.simulate`; ``responses_fn(timeseries,
     evaluation) -> {name: value}`` to :func:`metrics_responses`. Both must be module-level
     functions (they are pickled by name). ``retry_failed`` reruns failed runs, ``force`` every run.
-    ``progress``: a progress bar on a terminal.
+    ``progress``: a progress bar on a terminal, else one line per finished run on stdout
+    (:mod:`study.execution.progress`).
 
     The folder is owned by this call (:class:`~study.execution.folder.FolderLock`): a second study
     on it is refused while this one runs, and a folder holding a study of another name is refused
@@ -196,7 +206,7 @@ def run_study(loaded: StudySource, out_dir: str | Path, executor: str = "process
         remove_stale_derived(out, True)
     write_json(out / STUDY_JSON, dict(provenance, status="running", executor=backend.describe()))
     total = study.design.budget + study.test_points.count if adaptive else len(state.runs)
-    with _Progress(study.name, total, state.records, enabled=progress) as bar:
+    with StudyProgress(study.name, total, state.records, enabled=progress) as bar:
         state.bar = bar
         try:
             if adaptive:
@@ -258,7 +268,7 @@ class _RunState:
         self.computed: set[str] = set()
         self.replaced: set[str] = set()  # finished runs asked to be recomputed (retry_failed, force)
         self.fresh: set[str] = set()
-        self.bar: _Progress | None = None
+        self.bar: StudyProgress | None = None
 
     def plan(self, tables: dict[str, list[dict]]) -> dict[str, list[str]]:
         """Plan the runs of ``tables`` (name -> points); read the cache of those not planned before."""
@@ -295,7 +305,7 @@ class _RunState:
             self.records[run.key] = record
             self.fresh.add(run.key)
             if self.bar is not None:
-                self.bar.update(record)
+                self.bar.update(record, run.where)
 
         run_tasks(backend, tasks, on_result)
 
@@ -385,12 +395,19 @@ def _plan(loaded: StudySource, tables: dict[str, list[dict]], evaluation: dict,
     keys: dict[str, list[str]] = {}
     for table, points in tables.items():
         keys[table] = []
-        for point in points:
+        for i, point in enumerate(points, start=1):
             scenario = loaded.scenario_for(point)
             key = run_key(scenario.model_dump(mode="json"), evaluation)
-            runs.setdefault(key, _Run(key, run_folder(runs_root, key), scenario))
+            runs.setdefault(key, _Run(key, run_folder(runs_root, key), scenario, _where(table, i, point)))
             keys[table].append(key)
     return runs, keys
+
+
+def _where(table: str, number: int, point: dict[str, float]) -> str:
+    """``training point 2: speed_kmh 27.5, gd_n0_m3 0.00021`` (a batch point is not numbered)."""
+    name = POINT_NAMES.get(table, f"{table} point")
+    values = ", ".join(f"{k} {float(v):.4g}" for k, v in point.items())
+    return f"{name}{'' if table == 'batch' else f' {number}'}: {values}"
 
 
 def _evaluate(result: RunResult, evaluation: dict, responses_fn: ResponsesFn,
@@ -567,36 +584,3 @@ def _problem(loaded: StudySource, field: str, message: str) -> Problem | str:
 
 def _utc_now() -> str:
     return datetime.now(timezone.utc).isoformat(timespec="seconds")
-
-
-class _Progress:
-    """tqdm bar of finished runs / all runs, with failures and the expected finish time; silent when
-    disabled or when stderr is not a terminal."""
-
-    def __init__(self, name: str, total: int, records: dict[str, dict | None], enabled: bool):
-        from tqdm import tqdm
-
-        finished = [r for r in records.values() if r is not None]
-        cached = len(finished)
-        self.failed = sum(r["outcome"] == "failed" for r in finished)
-        self.remaining = total - cached
-        self.done = 0
-        self.started = time.monotonic()
-        self.bar = tqdm(total=total, initial=cached, desc=name, unit="run", dynamic_ncols=True,
-                        disable=not enabled or not sys.stderr.isatty())
-        self.bar.set_postfix(failed=self.failed)
-
-    def update(self, record: dict) -> None:
-        self.done += 1
-        self.remaining -= 1
-        self.failed += record["outcome"] == "failed"
-        left_s = (time.monotonic() - self.started) / self.done * self.remaining
-        finish = time.strftime("%H:%M", time.localtime(time.time() + left_s))
-        self.bar.set_postfix(failed=self.failed, finish=finish, refresh=False)
-        self.bar.update(1)
-
-    def __enter__(self) -> "_Progress":
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.bar.close()

@@ -257,6 +257,41 @@ def test_cli_runs_the_study_then_the_report_step(tmp_path, fake_cli, capsys):
     assert fake_cli == [tmp_path]
 
 
+def test_cli_not_on_a_terminal_prints_one_line_per_finished_run(tmp_path, fake_cli, capsys):
+    """Piped output (pytest's capture is no terminal): n of N, the outcome, the run's time and which
+    point it was, as each run finishes; runs from the cache count in n and print nothing."""
+    import re
+
+    assert main(["run", "fake.yaml", "--out", str(tmp_path), "--no-report"]) == 0
+    lines = [line for line in capsys.readouterr().out.splitlines() if line.startswith("fake: run ")]
+    assert [int(re.match(r"fake: run (\d+) of 12 ", line).group(1)) for line in lines] == list(range(1, 13))
+    assert all(re.search(r" of 12 completed in \d+\.\d s \((training|test) point \d+: width_m ", line)
+               for line in lines), lines
+    assert sum("(training point" in line for line in lines) == 9
+    (tmp_path / "runs" / sorted(p.name for p in (tmp_path / "runs").iterdir())[0] / "responses.json").unlink()
+    assert main(["run", "fake.yaml", "--out", str(tmp_path), "--no-report"]) == 0
+    lines = [line for line in capsys.readouterr().out.splitlines() if line.startswith("fake: run ")]
+    assert len(lines) == 1 and lines[0].startswith("fake: run 12 of 12 completed in ")
+
+
+def test_quiet_prints_no_run_lines_and_a_terminal_gets_the_bar_instead(tmp_path, fake_cli, capsys):
+    from study.execution.progress import StudyProgress
+
+    assert main(["run", "fake.yaml", "--out", str(tmp_path), "--no-report", "--quiet"]) == 0
+    assert "fake: run " not in capsys.readouterr().out
+    record = {"outcome": "failed", "reason": "solver diverged", "wall_time_s": 3.25}
+    import io
+
+    lines = io.StringIO()
+    with StudyProgress("s", 4, {"a": record, "b": None}, enabled=True, stream=lines, interactive=False) as progress:
+        progress.update(record, "test point 1: speed_kmh 10")
+    assert lines.getvalue() == "s: run 2 of 4 failed in 3.2 s: solver diverged (test point 1: speed_kmh 10)\n"
+    lines = io.StringIO()
+    with StudyProgress("s", 4, {}, enabled=True, stream=lines, interactive=True) as progress:
+        progress.update(record)
+    assert lines.getvalue() == "" and progress.bar.n == 1
+
+
 def test_cli_reports_a_failing_report_step_as_a_runtime_failure(tmp_path, fake_cli, monkeypatch, capsys):
     def broken(study_dir):
         raise RuntimeError("no fit")
