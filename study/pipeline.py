@@ -3,7 +3,8 @@
 ``after_study(study_dir)`` reads ``study.json``, ``table.csv`` and ``test.csv`` and writes
 ``fit.json`` (surrogate accuracy and surfaces), ``thresholds.json`` (ride-limited or
 obstacle-rated speeds from the best model of each response, every surrogate's under ``by_model``;
-roads at the ISO 8608 class means in the range too; which of them the study's kind says,
+roads at the ISO 8608 class means in the range too, and beside the ride indices the 6 W
+absorbed-power speed from the same surrogates and bands; which of them the study's kind says,
 :mod:`study.study_kinds`) and the HTML/Excel report. It reruns
 no simulation. Surrogates are fitted on completed runs only; a response that cannot be fitted
 (too few completed runs, constant values) is skipped with its reason printed, never guessed.
@@ -17,7 +18,7 @@ import numpy as np
 
 from study.errors import InputError, Problem
 from study.files import write_json
-from study.responses import RIDE_RESPONSES, RIDE_THRESHOLDS, SHOCK
+from study.responses import COMPANION_RESPONSES, PAPER_THRESHOLDS, RIDE_RESPONSES, SHOCK
 from study.study_kinds import KINDS, OBSTACLE, RIDE
 from study.tables import read_table
 from study.terrain.iso8608 import ROAD_CLASS_GD_N0_M3
@@ -86,7 +87,7 @@ def fit_study(out: Path, meta: dict, inputs: list[str], log=print) -> dict:
         return {}
     rel_rmse = meta.get("report", {}).get("rel_rmse", "rmse_over_mean")
     results = {}
-    for response in meta["responses"]:
+    for response in fitted_responses(out, meta, inputs, log):
         X, y = _completed(out / "table.csv", inputs, response)
         Xt, yt = _completed(out / "test.csv", inputs, response) if (out / "test.csv").is_file() else (None, None)
         if len(y) < min_training_points(len(inputs)):
@@ -104,6 +105,26 @@ def fit_study(out: Path, meta: dict, inputs: list[str], log=print) -> dict:
         document = fit_document(results, inputs, rel_rmse, bounds)
         write_json(out / "fit.json", document, sort_keys=False)
     return results
+
+
+def fitted_responses(out: Path, meta: dict, inputs: list[str], log=print) -> list[str]:
+    """The study's responses, and on a road (ride-limited speeds) the companions
+    (:data:`study.responses.COMPANION_RESPONSES`, the driver's absorbed power) when table.csv has a
+    value for every completed run: their limits give speeds beside the ride indices'."""
+    responses = list(meta["responses"])
+    kind = KINDS.get(meta.get("study_type"))
+    if kind is None or kind.thresholds != RIDE:
+        return responses
+    for companion in COMPANION_RESPONSES:
+        if companion in responses:
+            continue
+        try:
+            _completed(out / "table.csv", inputs, companion)
+        except InputError as exc:
+            log(f"fit: {companion} not fitted beside the ride indices: {exc.problems[0].message}")
+            continue
+        responses.append(companion)
+    return responses
 
 
 def threshold_document(meta: dict, inputs: list[str], fits: dict) -> dict | None:
@@ -157,15 +178,24 @@ class _ThresholdInputs:
         fitted = [r for r in RIDE_RESPONSES if r in self.fits]
         if not fitted:
             return None
+        companions = [r for r in COMPANION_RESPONSES if r in self.fits]
         values = np.linspace(self.variable["min"], self.variable["max"], RIDE_TABLE_ROWS)
         values = np.union1d(values, [g for g in ROAD_CLASS_GD_N0_M3.values() if values[0] <= g <= values[-1]])
-        limits = {r: self.limits.get(r, RIDE_THRESHOLDS[r]) for r in fitted}
-        rows = th.ride_limited_speeds({r: self.best(r) for r in fitted}, values, self.speed_range, limits,
-                                      input_names=self.inputs, k_sigma=K_SIGMA,
-                                      ensembles={r: self.ensemble(r) for r in fitted})
-        return dict(th.ride_document(rows, roughness_name=self.other), by_model=th.speeds_by_model(
-            {r: self.fits[r] for r in fitted}, lambda models: th.ride_document(th.ride_limited_speeds(
-                models, values, self.speed_range, limits, input_names=self.inputs), roughness_name=self.other)))
+        limits = {r: self.limits.get(r, PAPER_THRESHOLDS[r]) for r in fitted + companions}
+
+        def document(models: dict, banded: bool) -> dict:
+            def band(names):
+                return dict(k_sigma=K_SIGMA, ensembles={r: self.ensemble(r) for r in names}) if banded else {}
+
+            rows = th.ride_limited_speeds({r: models[r] for r in fitted}, values, self.speed_range,
+                                          {r: limits[r] for r in fitted}, input_names=self.inputs, **band(fitted))
+            extra = th.companion_speeds({r: models[r] for r in companions}, values, self.speed_range,
+                                        {r: limits[r] for r in companions}, input_names=self.inputs,
+                                        **band(companions)) if companions else None
+            return th.ride_document(rows, roughness_name=self.other, companions=extra)
+
+        return dict(document({r: self.best(r) for r in fitted + companions}, banded=True), by_model=th.speeds_by_model(
+            {r: self.fits[r] for r in fitted + companions}, lambda models: document(models, banded=False)))
 
     def rated(self) -> dict | None:
         """Per obstacle size (the levels of the size variable, else RIDE_TABLE_ROWS over its range),

@@ -7,8 +7,10 @@ reads better), its limit in the paper (section 1), and what it limits:
 - ``ride``: a ride index; on a road its limit gives a threshold speed per roughness, and the
   lowest of them is the ride-limited speed;
 - ``shock``: the obstacle shock index; its limit gives the rated speed per obstacle size;
-- ``companion``: recorded and shown against its limit, no threshold speed of its own (the
-  driver's absorbed power, whose 6 W limit is the y2 limit in another form).
+- ``companion``: recorded and shown against its limit; on a road its limit gives a threshold speed
+  per roughness too, shown beside the ride indices' but not part of the ride-limited speed (the
+  driver's absorbed power, whose 6 W limit is the NRMM ride criterion and the y2 limit in another
+  form).
 
 ``kept_when_not_passed``: the one response a ``not_passed`` run keeps (the shock peak up to where
 the vehicle was held); every other response of such a run is left empty. The values are computed
@@ -57,6 +59,8 @@ BY_NAME = MappingProxyType({r.name: r for r in RESPONSES})
 RESPONSE_NAMES = tuple(BY_NAME)
 #: The ride indices y1..y4, in table order: a road study's responses by default.
 RIDE_RESPONSES = tuple(r.name for r in RESPONSES if r.kind == RIDE)
+#: The companions (the driver's absorbed power): on a road, a threshold speed each beside the ride indices'.
+COMPANION_RESPONSES = tuple(r.name for r in RESPONSES if r.kind == COMPANION)
 #: The obstacle shock index y5.
 SHOCK = next(r.name for r in RESPONSES if r.kind == SHOCK_KIND)
 #: The response the ISO 2631-1 comfort class (the paper's Table 1) is read from: the driver's total value.
@@ -67,6 +71,9 @@ ABSORBED_POWER = "driver_absorbed_power_w"
 KEPT_WHEN_NOT_PASSED = frozenset(r.name for r in RESPONSES if r.kept_when_not_passed)
 #: The paper's limit of every response, in the unit of its name.
 PAPER_THRESHOLDS = MappingProxyType({r.name: r.threshold for r in RESPONSES})
+#: Every response is a magnitude (an RMS, a peak, a mean power): none can be below this, and a
+#: surrogate's prediction below it is outside physics (the report flags it).
+PHYSICAL_MINIMUM = 0.0
 #: The paper's ride limits (section 1): driver total weighted RMS 1 m/s^2, driver vertical weighted
 #: RMS 0.69 m/s^2 (6 W absorbed power), RMS dynamic travel of road wheel 1 0.12 m, gunner total
 #: weighted RMS 0.75 m/s^2.

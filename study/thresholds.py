@@ -121,13 +121,23 @@ def ride_limited_speeds(models: dict, roughness_values: Sequence[float], speed_r
     missing = [name for name in thresholds if name not in models]
     if missing:
         raise ValueError(f"no model for threshold response(s) {missing}; models are {sorted(models)}")
-    rows = []
-    for roughness in roughness_values:
-        by_index = {name: _model_threshold(models[name], float(roughness), speed_range, limit, input_names,
-                                           speed_input, n_grid, k_sigma, (ensembles or {}).get(name, ()))
-                    for name, limit in thresholds.items()}
-        rows.append(_ride_limit(float(roughness), by_index, float(speed_range[1])))
-    return rows
+    return [_ride_limit(float(roughness), by_index, float(speed_range[1]))
+            for roughness, by_index in zip(roughness_values, companion_speeds(
+                models, roughness_values, speed_range, thresholds, input_names=input_names, speed_input=speed_input,
+                n_grid=n_grid, k_sigma=k_sigma, ensembles=ensembles))]
+
+
+def companion_speeds(models: dict, roughness_values: Sequence[float], speed_range: tuple[float, float],
+                     thresholds: dict[str, float], *, input_names: Sequence[str], speed_input: str = "speed_kmh",
+                     n_grid: int = 400, k_sigma: float | None = None,
+                     ensembles: dict[str, Sequence] | None = None) -> list[dict[str, ThresholdResult]]:
+    """Per road roughness, the threshold speed of each response in ``thresholds`` (response -> limit,
+    each with a model in ``models``) on its own: what :func:`ride_limited_speeds` takes the lowest
+    of, and the speeds shown beside it without entering it (a companion such as the driver's 6 W
+    absorbed power). Same inputs and bands as :func:`ride_limited_speeds`."""
+    return [{name: _model_threshold(models[name], float(roughness), speed_range, limit, input_names, speed_input,
+                                    n_grid, k_sigma, (ensembles or {}).get(name, ()))
+             for name, limit in thresholds.items()} for roughness in roughness_values]
 
 
 def obstacle_rated_speeds(model, sizes: Sequence[float], speed_range: tuple[float, float],
@@ -144,15 +154,24 @@ def obstacle_rated_speeds(model, sizes: Sequence[float], speed_range: tuple[floa
             for size in sizes]
 
 
-def ride_document(rows: Sequence[RideLimitRow], roughness_name: str = "gd_n0_m3") -> dict:
+def ride_document(rows: Sequence[RideLimitRow], roughness_name: str = "gd_n0_m3",
+                  companions: Sequence[dict[str, ThresholdResult]] | None = None) -> dict:
     """``thresholds.json`` of a road study, in the shape the report reads: ``kind``,
     ``roughness_name`` and per row the roughness, ``limits`` (index -> threshold result),
-    ``ride_limited_speed_kmh``, ``status``, ``limiting_index`` and the band."""
-    return {"kind": "ride", "roughness_name": roughness_name, "rows": [
+    ``ride_limited_speed_kmh``, ``status``, ``limiting_index`` and the band; with ``companions``
+    (one :func:`companion_speeds` entry per row) also ``companions`` (response -> threshold result,
+    speeds beside the ride-limited one, not part of it)."""
+    document = {"kind": "ride", "roughness_name": roughness_name, "rows": [
         {roughness_name: row.roughness, "limits": {name: asdict(r) for name, r in row.by_index.items()},
          "ride_limited_speed_kmh": row.speed_kmh, "status": row.status, "limiting_index": row.limiting_index,
          "speed_low_kmh": row.speed_low_kmh, "speed_high_kmh": row.speed_high_kmh}
         for row in rows]}
+    if companions is not None:
+        if len(companions) != len(rows):
+            raise ValueError(f"{len(companions)} companion entries for {len(rows)} rows")
+        for row, entry in zip(document["rows"], companions):
+            row["companions"] = {name: asdict(r) for name, r in entry.items()}
+    return document
 
 
 def obstacle_document(rows: Sequence[ObstacleRow], size_name: str, limit_mps2: float = SHOCK_LIMIT_MPS2) -> dict:

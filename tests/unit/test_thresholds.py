@@ -9,7 +9,7 @@ from study.surrogates.prsm import ResponseSurface
 from study.surrogates.rbfnn import RBFNetwork
 from study.surrogates.validation import fold_models
 from study.thresholds import (ABOVE_STUDIED_RANGE, BELOW_STUDIED_RANGE, RIDE_THRESHOLDS, WITHIN_RANGE,
-                              obstacle_document, obstacle_rated_speeds, ride_document, ride_limited_speeds,
+                              companion_speeds, obstacle_document, obstacle_rated_speeds, ride_document, ride_limited_speeds,
                               speeds_by_model, threshold_speed)
 
 SPEEDS = (10.0, 60.0)
@@ -119,6 +119,32 @@ def test_speeds_by_model_gives_every_surrogate_its_own_rows():
     # doubled gains halve the speeds: y2 at 0.69 / 0.04 and 0.69 / 0.02 km/h
     assert by_model["slow"][0]["ride_limited_speed_kmh"] == pytest.approx(0.69 / 0.04, rel=1e-9)
     assert by_model["fast"][0]["ride_limited_speed_kmh"] == pytest.approx(0.69 / 0.02, rel=1e-9)
+
+
+def test_a_companion_gets_its_own_speed_beside_the_ride_limited_one():
+    """The 6 W absorbed power: the same machinery (range status, band) per roughness, written under
+    ``companions`` of each row, never taking part in the ride-limited speed, even where it is lower."""
+    names = ("speed_kmh", "gd_n0_m3")
+    models = {name: LinearRide(g, names) for name, g in GAINS.items()}
+    power = {"driver_absorbed_power_w": LinearRide(0.5, names)}  # 0.5 v gd / 1e-3 W: 6 W at 12 km/h at 1e-3
+    rough = [1e-3, 0.5e-3, 1e-1]
+    rows = ride_limited_speeds(models, rough, SPEEDS, input_names=names)
+    extra = companion_speeds(power, rough, SPEEDS, {"driver_absorbed_power_w": 6.0}, input_names=names, k_sigma=1.0)
+    document = ride_document(rows, companions=extra)
+    entries = [row["companions"]["driver_absorbed_power_w"] for row in document["rows"]]
+    assert entries[0]["status"] == WITHIN_RANGE and entries[0]["speed_kmh"] == pytest.approx(12.0, rel=1e-9)
+    assert entries[0]["limit"] == 6.0
+    # 0.5 v +- 0.01 reaches 6 W between 11.98 and 12.02 km/h
+    assert (entries[0]["speed_low_kmh"], entries[0]["speed_high_kmh"]) == (pytest.approx(11.98), pytest.approx(12.02))
+    assert entries[1]["speed_kmh"] == pytest.approx(24.0, rel=1e-9) and entries[2]["status"] == BELOW_STUDIED_RANGE
+    # the ride-limited speed stays the ride indices' (y2 at 34.5 km/h; none reached at 0.5e-3)
+    assert document["rows"][0]["limiting_index"] == "y2_driver_awz_mps2"
+    assert document["rows"][0]["ride_limited_speed_kmh"] == pytest.approx(34.5, rel=1e-9)
+    assert document["rows"][1]["status"] == ABOVE_STUDIED_RANGE
+    assert "driver_absorbed_power_w" not in document["rows"][0]["limits"]
+    assert "companions" not in ride_document(rows)["rows"][0]
+    with pytest.raises(ValueError, match="2 companion entries for 3 rows"):
+        ride_document(rows, companions=extra[:2])
 
 
 def test_ride_limited_band_and_missing_models():
