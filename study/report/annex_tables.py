@@ -2,13 +2,12 @@
 runs and model summary, assumptions and provenance."""
 from __future__ import annotations
 
-import json
 import statistics
 
 from study.report.inputs import StudyData
 from study.report.study_tables import rel_rmse_formula
-from study.report.tables import (Cell, Column, Table, cell, label_of, quantity_column, text_column, unit_of,
-                                 variable_column)
+from study.report.tables import (Cell, Column, Table, cell, label_of, point_cell, point_column, quantity_column,
+                                 text_column, unit_of, variable_column)
 
 #: Passability numbers the paper states (section 5.1), m, by (group, key) of passability.json.
 PAPER_PASSABILITY = {
@@ -268,7 +267,7 @@ def _difference_pct(sim, meas) -> float | None:
 
 def runs_table(data: StudyData) -> Table:
     """Every run of the study: outcome, reason, wall time, real-time factor and its cache key."""
-    cols = [text_column("set", "Set"), text_column("point", "Point"),
+    cols = [text_column("set", "Set"), point_column(),
             *(variable_column(data, v) for v in data.variables), text_column("outcome", "Outcome"),
             text_column("reason", "Reason"), quantity_column("wall_time_s", "Wall time"),
             quantity_column("real_time_factor", "Real-time factor"), text_column("run_key", "Run key (scenario hash)")]
@@ -281,7 +280,7 @@ def runs_table(data: StudyData) -> Table:
         for run in runs:
             summary = data.summaries.get(run.run_key, {})
             css = "" if run.completed else f"run-{run.outcome}"
-            table.add_row([cell(which, cols[0]), cell(run.point, cols[1]),
+            table.add_row([cell(which, cols[0]), point_cell(run),
                            *(cell(run.values.get(v), cols[2 + i]) for i, v in enumerate(data.variables)),
                            cell(run.outcome, cols[-5], css=css), cell(run.reason or None, cols[-4]),
                            cell(run.values.get("wall_time_s"), cols[-3]),
@@ -291,27 +290,31 @@ def runs_table(data: StudyData) -> Table:
 
 
 def model_summary_table(data: StudyData) -> Table | None:
-    """Model size and speed from the runs' summary.json files, or None when none was found."""
+    """Model size and speed from the runs' summary.json files, each a number with its unit, or None
+    when none was found."""
     summaries = list(data.summaries.values())
     if not summaries:
         return None
-    cols = [text_column("quantity", "Quantity"), text_column("value", "This model"), text_column("paper", "Paper")]
+    cols = [text_column("quantity", "Quantity"), Column("value", "This model", "", ".4g", "General"),
+            text_column("unit", "Unit"), text_column("paper", "Paper")]
     table = Table("model-summary", "Model summary", f"Model summary, {data.name}",
                   f"Model size and speed from the summary.json of {len(summaries)} run(s); wall times from "
                   "table.csv and test.csv.", cols, study=data.name)
+    rows: list[tuple] = []
     for key, label in (("bodies", "Rigid bodies"), ("coordinates", "Coordinates")):
-        values = sorted({str(s[key]) for s in summaries if key in s})
-        if values:
-            table.add_row([cell(label, cols[0]), cell(", ".join(values), cols[1]), cell(PAPER_MODEL[key], cols[2])])
+        values = sorted({s[key] for s in summaries if _number(s.get(key)) is not None})
+        rows += [(label if len(values) == 1 else f"{label} (one of {len(values)} models)", v, "", PAPER_MODEL[key])
+                 for v in values]
     rtf = [v for v in (_number(s.get("real_time_factor")) for s in summaries) if v is not None]
     if rtf:
-        table.add_row([cell("Real-time factor (simulated time / wall time)", cols[0]),
-                       cell(f"median {statistics.median(rtf):.3g}, range {min(rtf):.3g}–{max(rtf):.3g}", cols[1]),
-                       cell(None, cols[2])])
+        rows += [("Real-time factor (simulated time / wall time), median", statistics.median(rtf), "", None),
+                 ("Real-time factor, lowest", min(rtf), "", None), ("Real-time factor, highest", max(rtf), "", None)]
     walls = [r.values.get("wall_time_s") for r in [*data.train, *data.test] if r.values.get("wall_time_s") is not None]
     if walls:
-        table.add_row([cell("Total wall time of the runs", cols[0]), cell(f"{sum(walls):.0f} s", cols[1]),
-                       cell(None, cols[2])])
+        rows.append(("Total wall time of the runs", round(sum(walls), 1), "s", None))
+    for label, value, unit, paper in rows:
+        table.add_row([cell(label, cols[0]), Cell(value, format(value, ".4g")), cell(unit or "—", cols[2]),
+                       cell(paper, cols[3])])
     return table if table.rows else None
 
 
@@ -331,7 +334,7 @@ def assumptions_table(studies: list[StudyData]) -> Table:
                             "the paper's formula is lost; named options: rmse_over_mean = RMSE / mean(y), "
                             "mean_relative = sqrt(mean(((y - yhat) / y)²))", data.name))
         for item in data.assumptions or []:
-            entries.append((str(item.get("name", "")), _text(item.get("value")), str(item.get("source", "")),
+            entries.append((str(item.get("name", "")), readable(item.get("value")), str(item.get("source", "")),
                             str(item.get("note", "")), data.name))
     seen = set()
     for entry in entries:
@@ -357,10 +360,21 @@ def _runs_assumption(data: StudyData) -> tuple:
             "smoke test: " + "; ".join(reasons) if reasons else "full-length runs at the tested step", data.name)
 
 
+#: study.json fields the provenance table names, in its order after the fixed rows, with their labels.
+PROVENANCE_LABELS = {
+    "description": "Description", "base": "Base run file (as the study file names it)", "base_file": "Base run file",
+    "base_sha256": "Base run file SHA-256", "seeds": "Seeds", "test_points": "Test points (study file)",
+    "evaluation": "Evaluation of the indices", "executor": "Executor", "command": "Command", "status": "Status",
+    "finished": "Finished", "wall_time_s": "Wall time of the study [s]", "runs": "Runs",
+    "tables": "Tables", "platform": "Platform", "processor": "Processor",
+}
+
+
 def provenance_table(data: StudyData, generated: str, workbench_version: str) -> Table:
     """Where the study's numbers come from: study file and hash, model and package versions, dates,
-    input file hashes, run counts; every other study.json field is listed too (as JSON)."""
-    cols = [text_column("item", "Item"), text_column("value", "Value")]
+    input file hashes, run counts; every other study.json field too, each labelled and written out
+    in words (a number stays a number)."""
+    cols = [text_column("item", "Item"), Column("value", "Value", "", "", "General")]
     table = Table("provenance", "Provenance", f"Provenance of {data.name}",
                   "Versions, dates and SHA-256 hashes of the study's inputs; the run keys are in the runs table.",
                   cols, study=data.name)
@@ -369,20 +383,41 @@ def provenance_table(data: StudyData, generated: str, workbench_version: str) ->
             ("Study file", meta.get("study_file")), ("Study file SHA-256", meta.get("study_sha256")),
             ("Created", meta.get("created")), ("Model version", meta.get("model_version")),
             ("Report generated", generated), ("Report written by", f"tracked-ride-workbench {workbench_version}"),
-            ("Design", json.dumps(meta["design"], sort_keys=True) if "design" in meta else None),
+            ("Design", readable(meta["design"]) if "design" in meta else None),
             ("Variables", "; ".join(_variable_text(v) for v in meta["variables"])),
             ("Surrogates", ", ".join(map(str, meta.get("surrogates") or [])) or None)]
     counts = {o: sum(r.outcome == o for r in data.train) for o in ("completed", "failed", "not_passed")}
     rows.append(("Training runs", f"{len(data.train)} ({', '.join(f'{n} {o}' for o, n in counts.items())})"))
-    rows.append(("Test runs", str(len(data.test))))
+    rows.append(("Test runs", len(data.test)))
+    rows += [(label, meta[key]) for key, label in PROVENANCE_LABELS.items() if meta.get(key) is not None]
     rows += [(f"Package {name}", version) for name, version in sorted((meta.get("package_versions") or {}).items())]
     rows += [(f"SHA-256 of {name}", digest) for name, digest in data.file_hashes.items()]
     known = {"name", "study_type", "variables", "responses", "design", "thresholds", "surrogates",
-             "package_versions", "model_version", "created", "study_file", "study_sha256", "report"}
-    rows += [(key, _text(value)) for key, value in meta.items() if key not in known and value is not None]
+             "package_versions", "model_version", "created", "study_file", "study_sha256", "report", *PROVENANCE_LABELS}
+    rows += [(key.replace("_", " ").capitalize(), value) for key, value in meta.items()
+             if key not in known and value is not None]
     for item, value in rows:
-        table.add_row([cell(item, cols[0]), cell(_text(value) if value is not None else None, cols[1])])
+        shown = value if _number(value) is not None else (readable(value) if value is not None else None)
+        table.add_row([cell(item, cols[0]), Cell(shown, "—" if shown is None else format(shown, ",.6g")
+                                                  if _number(shown) is not None else str(shown))])
     return table
+
+
+def readable(value) -> str:
+    """A study.json value in words: a mapping as ``key value unit, ...`` (empty entries left out, the
+    unit from the key's suffix: ``start_s`` -> ``start 0 s``), a list comma-separated, a command
+    line as typed, a number as printed."""
+    if isinstance(value, dict):
+        return ", ".join(" ".join(filter(None, [label_of(str(k)), readable(v), unit_of(str(k))]))
+                         for k, v in value.items() if v is not None)
+    if isinstance(value, (list, tuple)):
+        return " ".join(map(readable, value)) if all(isinstance(v, str) for v in value) else \
+            ", ".join(map(readable, value))
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if _number(value) is not None:
+        return format(value, "g")
+    return str(value)
 
 
 def _variable_text(var: dict) -> str:
@@ -393,6 +428,3 @@ def _variable_text(var: dict) -> str:
 def _number(value) -> float | None:
     return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else None
 
-
-def _text(value) -> str:
-    return value if isinstance(value, str) else json.dumps(value)

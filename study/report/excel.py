@@ -2,7 +2,8 @@
 
 Every table sheet has the same layout: row 1 the title, row 2 the caption, row 3 the header (units
 in brackets; for a grid, the row variable and the column levels as numbers), the data from row 4
-(:data:`FIRST_DATA_ROW`), then after one blank row the footnotes. The rows above the data are
+(:data:`FIRST_DATA_ROW`), then after one blank row the footnotes. A table with warnings (the
+headline of a smoke test) has them in red at the start of its caption row. The rows above the data are
 frozen (and the row labels of a grid). Numbers keep their number format; a run that did not
 complete is filled (red: failed, amber: did not pass), its text cells carry the footnote mark and
 its value cells a comment with the reason. Tables with a plot get a native scatter chart.
@@ -16,6 +17,7 @@ from study.report.tables import Table
 TITLE_ROW, CAPTION_ROW, HEADER_ROW, FIRST_DATA_ROW = 1, 2, 3, 4
 FILLS = {"run-failed": "FBE1E1", "run-not_passed": "FDF0D2", "missing": "F1F3F6", "no-run": "F1F3F6"}
 HEADER_FILL = "E3E8F0"
+WARNING_COLOUR = "B3261E"
 
 
 def write_workbook(report, path: Path) -> Path:
@@ -62,7 +64,11 @@ def _table_sheet(ws, table: Table) -> None:
 
     grid = bool(table.group_header)
     ws.cell(row=TITLE_ROW, column=1, value=table.title).font = Font(bold=True, size=12)
-    ws.cell(row=CAPTION_ROW, column=1, value=table.caption).font = Font(italic=True)
+    if table.warnings:  # a smoke test's headline says so on its own sheet
+        ws.cell(row=CAPTION_ROW, column=1, value=" ".join(table.warnings) + " " + table.caption).font = Font(
+            bold=True, color=WARNING_COLOUR)
+    else:
+        ws.cell(row=CAPTION_ROW, column=1, value=table.caption).font = Font(italic=True)
     for j, col in enumerate(table.columns, start=1):
         header = col.header
         if grid:

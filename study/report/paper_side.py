@@ -16,6 +16,9 @@ from study.responses import RESPONSES, SHOCK
 from study.study_kinds import KINDS, PAPER_KINDS
 from study.surrogates.registry import short_label as model_short_label
 
+#: What the ODE2 coordinates of one rigid body are, by their number (study/vehicle/assembly.py: a
+#: node with a rotation vector has 6, one with Euler parameters 7).
+COORDINATES_PER_BODY = {6: "position and rotation vector", 7: "position and Euler parameters"}
 #: The size variables of the paper's obstacle studies, as its trench and wall numbers name them.
 TRENCH_WIDTH, WALL_HEIGHT = KINDS["trench"].size, KINDS["wall"].size
 
@@ -70,9 +73,12 @@ def _model_rows(studies) -> list[tuple]:
     bodies = sorted({s["bodies"] for s in summaries if _number(s.get("bodies"))})
     coords = sorted({s["coordinates"] for s in summaries if _number(s.get("coordinates"))})
     why = "needs runs/<key>/summary.json"
+    per_body = coords[0] / bodies[0] if len(coords) == 1 and len(bodies) == 1 and bodies[0] else None
+    what = (f", {per_body:g} per rigid body: {COORDINATES_PER_BODY.get(per_body, 'its coordinates')}"
+            if per_body is not None and per_body == int(per_body) else "")
     return [("Model", "Rigid bodies", "", 231, bodies[0] if len(bodies) == 1 else None,
              "summary.json" if bodies else why),
-            ("Model", "Degrees of freedom (ours: ODE2 coordinates, 7 per rigid body)", "", 1182,
+            ("Model", f"Degrees of freedom (ours: ODE2 coordinates{what})", "", 1182,
              coords[0] if len(coords) == 1 else None, "summary.json" if coords else why)]
 
 
@@ -164,19 +170,25 @@ def _ranking_rows(studies) -> list[tuple]:
         best, worst = paper.best_surrogate, paper.worst_surrogate
         found = [d for d in _of(studies, kind) if d.fit]
         why = f"needs a {kind} study with fit.json"
-        picks = Counter(e.get("best_by_test") for d in found for e in d.fit["responses"].values()
+        picks = Counter(e.get("best_by_test") for d in found for e in _study_fits(d)
                         if isinstance(e, dict) and e.get("best_by_test"))
         ours = model_short_label(picks.most_common(1)[0][0]) if picks else None
         rows.append((f"Surrogates ({kind})", "Most accurate on the test points", "", model_short_label(best),
                      ours and f"{ours} ({picks.most_common(1)[0][1]} of {sum(picks.values())} responses)",
                      found[0].name if found else why))
         if worst:
-            r2 = [e[worst]["r2"] for d in found for e in d.fit["responses"].values()
+            r2 = [e[worst]["r2"] for d in found for e in _study_fits(d)
                   if isinstance(e, dict) and _number((e.get(worst) or {}).get("r2"))]
             rows.append((f"Surrogates ({kind})", f"{model_short_label(worst)} test R² (mean over responses; the paper's "
                          "worst)", "", paper.worst_surrogate_r2,
                          sum(r2) / len(r2) if r2 else None, found[0].name if r2 else why))
     return rows
+
+
+def _study_fits(d: StudyData) -> list:
+    """fit.json entries of the study's own responses (the paper's indices; not the companions a road
+    study fits beside them)."""
+    return [entry for name, entry in d.fit["responses"].items() if name in d.responses]
 
 
 #: Rank correlation of y5 with speed above which a size's response counts as rising with speed.

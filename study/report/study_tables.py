@@ -7,15 +7,14 @@ from __future__ import annotations
 
 from study.report.inputs import Run, StudyData
 from study.report.tables import (
-    Cell, Chart, Column, RunMarks, Table, cell, metric_column, quantity_column, short_of, text_column, variable_column,
-    variable_label,
+    GENERAL_FORMAT, Cell, Chart, Column, RunMarks, Table, cell, display_unit, label_of, metric_column, quantity_column,
+    point_cell, point_column, short_of, text_column, unit_of, variable_column, variable_label,
 )
-from study.responses import COMFORT_RESPONSE, SHOCK
+from study.responses import COMFORT_RESPONSE, COMPANION_RESPONSES, SHOCK
 from study.surrogates.registry import SURROGATE_NAMES
 from study.surrogates.registry import label as model_label, short_label as model_short_label
 
 SPEED = "speed_kmh"
-METRICS = ("r2", "rmse", "rel_rmse", "q2_loo", "q2_kfold")
 
 #: ISO 2631-1 Annex C comfort reactions as the standard states them (overlapping ranges), m/s^2.
 COMFORT_SCALE = (
@@ -57,8 +56,9 @@ def points_table(data: StudyData, runs: list[Run], test: bool = False) -> Table:
 
     paper = data.kind.paper
     number = paper.points_table if paper and not test else None
-    names = [*data.variables, *data.responses]
-    cols = [text_column("point", "Point"), *(variable_column(data, n) for n in names)]
+    responses = shown_responses(data)
+    names = [*data.variables, *responses]
+    cols = [point_column(), *(variable_column(data, n) for n in names)]
     comfort = COMFORT_RESPONSE in data.responses
     if comfort:
         cols.append(text_column("driver_comfort", "Driver comfort (Table 1)"))
@@ -71,14 +71,17 @@ def points_table(data: StudyData, runs: list[Run], test: bool = False) -> Table:
     else:
         key, sheet = ("test-points", "Test points") if test else ("training-points", "Training points")
         title = f"{which.capitalize()} of the {kind + ' ' if kind else ''}study {data.name} ({len(runs)})"
+    companions = [r for r in responses if r not in data.responses]
     caption = (f"One row per {which[:-1]}, in design order: the design variables and the responses "
                f"({', '.join(short_of(r) for r in data.responses) or 'none'}) from "
-               f"{'test.csv' if test else 'table.csv'}.")
+               f"{'test.csv' if test else 'table.csv'}"
+               + (f", and beside them {', '.join(f'{short_of(r)}, the {label_of(r).lower()} [{unit_of(r)}]' for r in companions)}"
+                  " (the NRMM ride criterion, limit 6 W)" if companions else "") + ".")
     table = Table(key, sheet, title, caption, cols, study=data.name)
     marks = RunMarks(table)
     for run in runs:
         mark, css = marks.of(run)
-        cells = [Cell(run.point, run.point, mark=mark, css=css, comment=run.reason)]
+        cells = [point_cell(run, mark=mark, css=css, comment=run.reason)]
         cells += [cell(run.values.get(n), cols[i + 1]) for i, n in enumerate(names)]
         if comfort:
             av = run.values.get(COMFORT_RESPONSE)
@@ -86,6 +89,15 @@ def points_table(data: StudyData, runs: list[Run], test: bool = False) -> Table:
         cells.append(cell(run.outcome, cols[-1], css=css))
         table.add_row(cells, css)
     return table
+
+
+def shown_responses(data: StudyData) -> list[str]:
+    """The responses a table of a study's runs shows: the study's, and on a road the companions
+    (the driver's absorbed power) that table.csv has."""
+    shown = list(data.responses)
+    if data.kind.ride:
+        shown += [r for r in COMPANION_RESPONSES if r in data.columns and r not in shown]
+    return shown
 
 
 def grid_table(data: StudyData) -> tuple[Table | None, str]:
@@ -253,26 +265,31 @@ def _by_model_table(data: StudyData, key: str, sheet: str, title: str, caption: 
 
 def cross_validation_table(data: StudyData, responses: list[str], formula: str) -> Table:
     """Every accuracy measure of every surrogate: test R^2, RMSE and relative RMSE, Q^2 (LOO, k-fold)."""
+    rmse = Column("rmse", "RMSE (test)", "", GENERAL_FORMAT[0], GENERAL_FORMAT[1])
     cols = [text_column("response", "Response"), text_column("surrogate", "Surrogate"),
-            metric_column("r2", "R² (test)"), metric_column("rmse", "RMSE (test, response unit)"),
+            metric_column("r2", "R² (test)"), rmse, text_column("rmse_unit", "RMSE unit"),
             metric_column("rel_rmse", "Relative RMSE (test)"), metric_column("q2_loo", "Q² leave-one-out"),
             metric_column("q2_kfold", "Q² k-fold"), text_column("selected", "Selected")]
     table = Table("surrogate-validation", "Surrogate validation",
                   f"Accuracy of every surrogate, {data.name}",
                   "Held-out measures on the test points and cross-validated Q² on the training points. "
                   "Interpolating models (Kriging, an RBF network with a centre per point) have no training "
-                  f"error, so only these numbers compare the models. RMSE in the unit of the response's name, as in "
-                  f"fit.json (y3 in m here, in mm elsewhere). Relative RMSE = {formula}.",
+                  "error, so only these numbers compare the models. RMSE in the unit the report shows the response in "
+                  f"(y3 in mm; fit.json holds it in the unit of the response's name). Relative RMSE = {formula}.",
                   cols, study=data.name)
     for resp in responses:
         entry = data.fit["responses"][resp]
+        factor, unit = display_unit(resp)
         for model in _models(data):
             m = entry.get(model) or {}
             flags = [w for w, k in (("cross-validation", "best"), ("test", "best_by_test")) if entry.get(k) == model]
             css = "best" if entry.get("best") == model else ""
-            table.add_row([cell(short_of(resp), cols[0]), cell(model_label(model), cols[1]),
-                           *(cell(m.get(k), c, css=css) for k, c in zip(METRICS, cols[2:7])),
-                           cell(", ".join(flags), cols[7])])
+            error = m.get("rmse")
+            table.add_row([cell(short_of(resp), cols[0]), cell(model_label(model), cols[1]), cell(m.get("r2"), cols[2], css=css),
+                           cell(error * factor if isinstance(error, (int, float)) else None, rmse, css=css),
+                           cell(unit or "—", cols[4]),
+                           *(cell(m.get(k), c, css=css) for k, c in zip(("rel_rmse", "q2_loo", "q2_kfold"), cols[5:8])),
+                           cell(", ".join(flags), cols[8])])
     return table
 
 

@@ -104,7 +104,8 @@ class Table:
 
     A grid (``group_header`` set) has row labels in column 0 and one value column per level of
     the second variable; the group header spans the value columns. ``collapsed`` tables (long
-    listings) start folded in HTML.
+    listings) start folded in HTML. ``warnings`` (a smoke test's) go with the table wherever it is
+    written on its own: its Excel sheet and its CSV.
     """
 
     key: str
@@ -119,6 +120,7 @@ class Table:
     chart: Chart | None = None
     study: str = ""
     collapsed: bool = False
+    warnings: list[str] = field(default_factory=list)
 
     kind = "table"
 
@@ -178,6 +180,16 @@ def quantity_column(name: str, label: str | None = None) -> Column:
     return Column(key, label or label_of(name), unit, fmt, excel, scale=factor)
 
 
+def point_column() -> Column:
+    """The column of a run's point number (a whole number in Excel and CSV)."""
+    return Column("point", "Point", "", "", "0")
+
+
+def point_cell(run: Run, **kw) -> Cell:
+    """A run's point: its number as a whole number (its text when it is not one)."""
+    return Cell(int(run.point) if run.point.isdigit() else run.point, run.point, **kw)
+
+
 def text_column(key: str, label: str, html: bool = True) -> Column:
     """A column of text."""
     return Column(key, label, "", "", "@", html)
@@ -235,4 +247,6 @@ def write_csv(table: Table, path: Path) -> Path:
             writer.writerow(["" if c.value is None else c.value for c in row])
         for mark, text in table.footnotes:
             f.write(f"# {mark}: {text}\n")
+        for text in table.warnings:
+            f.write(f"# warning: {text}\n")
     return path

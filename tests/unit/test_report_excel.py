@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import json
+import re
 
 import openpyxl
 import pytest
@@ -104,11 +105,12 @@ def test_table_6_marks_failed_runs_with_their_reason(reports):
     marked = {}
     for i in range(40):
         c = ws.cell(row=FIRST_DATA_ROW + i, column=1)
+        assert c.value == i + 1 and c.data_type == "n"  # the point: a number, not text
         if _fill(c):
-            marked[str(c.value).split(" ")[0]] = c
+            marked[str(c.value)] = c
     assert set(marked) == set(ROAD_FAILED)
     for point, c in marked.items():
-        assert _fill(c) == FAILED_FILL and c.value.endswith(")") and ROAD_FAILED[point] in c.comment.text
+        assert _fill(c) == FAILED_FILL and re.match(r"\([a-z]\) ", c.comment.text) and ROAD_FAILED[point] in c.comment.text
     notes = " ".join(str(ws.cell(row=r, column=1).value) for r in range(FIRST_DATA_ROW + 41, FIRST_DATA_ROW + 43))
     assert all(reason in notes for reason in ROAD_FAILED.values())
 
@@ -171,7 +173,7 @@ def test_every_sheet_holds_the_values_of_its_csv(reports, study):
                 if text == "":
                     assert got is None, (table.key, i, j)
                     continue
-                if table.columns[j].excel_format == "@" or not _is_number(text):  # a text column, or text
+                if isinstance(table.rows[i][j].value, str):  # a text (a hash of digits too) stays a text
                     assert isinstance(got, str) and got.split(" (")[0] == text.split(" (")[0], (table.key, i, j, got)
                     continue
                 number = float(text)
@@ -179,14 +181,6 @@ def test_every_sheet_holds_the_values_of_its_csv(reports, study):
                 assert got == pytest.approx(number, rel=1e-12), (table.key, i, j)
                 checked += 1
     assert checked > 200
-
-
-def _is_number(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
 
 
 def test_report_files_honour_the_umask(tmp_path):
@@ -223,3 +217,37 @@ def test_every_table_has_a_csv(reports):
     assert lines[0][0] == "width_m" and [float(v) for v in lines[0][1:]] == pytest.approx(TRENCH_SPEEDS)
     assert len([line for line in lines[1:] if not line[0].startswith("#")]) == 8
     assert sum(line[0].startswith("# ") for line in lines) == 3
+
+
+def test_the_model_summary_and_provenance_keep_numbers_as_numbers_and_say_every_field_in_words(tmp_path):
+    from study.report.build import build_report
+
+    d = write_road_study(tmp_path)
+    meta = json.loads((d / "study.json").read_text())
+    meta.update(wall_time_s=1480.651, base_file="/studies/quick_base.yaml", evaluation={"start_s": 0.0},
+                design={"method": "lhs", "samples": 8, "seed": 1, "along": None, "budget": None},
+                command=["run-study", "run", "quick.yaml"])
+    (d / "study.json").write_text(json.dumps(meta))
+    book = openpyxl.load_workbook(build_report([d], d)["excel"])
+
+    def rows(sheet):
+        ws = book[sheet]
+        return {ws.cell(row=r, column=1).value: ws.cell(row=r, column=2) for r in range(FIRST_DATA_ROW, ws.max_row + 1)
+                if ws.cell(row=r, column=1).value}
+
+    summary = rows("Model summary")
+    assert {k: c.value for k, c in summary.items()} == {
+        "Rigid bodies": 231, "Coordinates": 1386, "Real-time factor (simulated time / wall time), median": 14.5,
+        "Real-time factor, lowest": 13.5, "Real-time factor, highest": 15.5,
+        "Total wall time of the runs": sum(100.0 + p % 7 for p in [*range(1, 41), *range(101, 116)])}
+    assert all(c.data_type == "n" for c in summary.values())
+    provenance = rows("Provenance")
+    assert provenance["Wall time of the study [s]"].value == 1480.651
+    assert provenance["Wall time of the study [s]"].data_type == "n" and provenance["Test runs"].value == 15
+    assert provenance["Design"].value == "method lhs, samples 8, seed 1"
+    assert provenance["Evaluation of the indices"].value == "start 0 s"
+    assert provenance["Base run file"].value == "/studies/quick_base.yaml"
+    assert provenance["Command"].value == "run-study run quick.yaml"
+    assert provenance["Seed note"].value == "extra keys are tolerated"  # an unknown key, labelled
+    for item, c in provenance.items():
+        assert "_" not in item and not str(c.value).startswith(("{", "[")), item
