@@ -14,7 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from study.report.figures import Figure, _axis_label, _new_figure, _rc, _svg, slug
+from study.report.figures import Figure, axis_label, slug
+from study.report.plotting import LEGEND_WIDTH_IN, legend_beside, new_figure, rc, svg_markup
 from study.report.inputs import StudyData
 from study.report.tables import Cell, Table, cell, label_of, quantity_column, short_of, text_column, variable_column
 
@@ -161,8 +162,8 @@ def curve_figure(data: StudyData, document: dict, grid: StudyData | None) -> Fig
 
     key = f"figure-adaptive-{slug(data.name)}"
     title = f"Adaptive threshold curve, {data.name}"
-    with _rc(key):
-        fig, ax = _new_figure()
+    with rc(key):
+        fig, ax = new_figure(4.2, right_in=LEGEND_WIDTH_IN, top_in=0.4)
         low, high = series("low"), series("high")
         high = np.where(np.isnan(high), top, high)
         ax.fill_between(x, np.where(np.isnan(low), top, low), high, color="tab:blue", alpha=0.2,
@@ -174,16 +175,16 @@ def curve_figure(data: StudyData, document: dict, grid: StudyData | None) -> Fig
                 ax.scatter([p[other] for p in pts], [p[along] for p in pts], marker=marker, color=colour, s=18,
                            label=f"run ({outcome.replace('_', ' ')})", zorder=3)
         for p in document.get("points", []):
-            ax.annotate(str(p["order"]), (p[other], p[along]), fontsize=6, xytext=(2, 2), textcoords="offset points")
+            ax.annotate(str(p["order"]), (p[other], p[along]), fontsize=9, xytext=(2, 2), textcoords="offset points")
         if grid is not None:
             rows = _grid_thresholds(grid, other)
             ax.scatter(list(rows), [v if v is not None else np.nan for v in rows.values()], marker="s",
                        facecolors="none", edgecolors="black", s=30, label=f"grid study {grid.name}", zorder=4)
-        ax.set_xlabel(_axis_label(other, data=data))
-        ax.set_ylabel(_axis_label(along, data=data))
-        ax.set_title(title)
-        ax.legend(fontsize=7)
-        svg = _svg(fig, key, title)
+        ax.set_xlabel(axis_label(other, data=data))
+        ax.set_ylabel(axis_label(along, data=data))
+        ax.set_title(title, loc="left")
+        legend_beside(ax)
+        svg = svg_markup(fig, key, title)
     return Figure(key, title, "Threshold of the adaptive design's Gaussian processes (line), its band (shaded; "
                   "not reached in the range is drawn at the range top) and every run, numbered in the order chosen.",
                   svg, data.name)

@@ -15,8 +15,8 @@ from pathlib import Path
 
 from study import __version__
 from study.errors import InputError
-from study.report import (adaptive_section, annex_tables, figures, headline, paper_side, run_figures, study_tables,
-                          threshold_tables)
+from study.report import (adaptive_section, annex_tables, figures, headline, paper_side, run_figures, run_tables,
+                          study_tables, threshold_figures, threshold_tables)
 from study.report.inputs import StudyData, load_study_dir
 from study.report.tables import Table, write_csv
 from study.responses import ABSORBED_POWER, PAPER_THRESHOLDS
@@ -117,11 +117,11 @@ def build_report(study_dirs: list[Path], out_dir: Path) -> dict[str, Path]:
 
 
 def build_run_report(run_dir: Path, out_dir: Path | None = None) -> Path:
-    """Write ``run_report.html`` of one run folder (its timeseries.csv and, when present, summary.json
-    and responses.json): seat and hull time histories, weighted PSD, wheel loads, absorbed power.
-    Returns the path. Raises InputError when the folder or its timeseries.csv is missing or unreadable."""
-    import json
-
+    """Write ``run_report.html`` of one run folder (its timeseries.csv and, when present, scenario.json,
+    summary.json and responses.json): what was run, its indices against their limits, seat and hull
+    time histories, weighted PSD, wheel loads, absorbed power. A run inside a study folder is held
+    to the study's limits. Returns the path. Raises InputError when the folder or its
+    timeseries.csv is missing or unreadable."""
     from study.errors import Problem
     from study.report.html import write_html
 
@@ -136,25 +136,32 @@ def build_run_report(run_dir: Path, out_dir: Path | None = None) -> Path:
         raise InputError(Problem(str(csv_path), 0, 0, "", f"unreadable time series: {exc}")) from None
     if "time_s" not in ts:
         raise InputError(Problem(str(csv_path), 1, 1, "header", "no time_s column"))
-    section = Section("run", f"Run {run_dir.name}")
-    for name in ("summary.json", "responses.json"):
-        path = run_dir / name
-        if path.is_file():
-            try:
-                record = json.loads(path.read_text(encoding="utf-8"))
-            except (OSError, ValueError) as exc:
-                section.items.append(Note(f"{path}: unreadable, not used ({exc})."))
-                continue
-            values = record.get("responses", record) if isinstance(record, dict) else {}
-            shown = ", ".join(f"{k} = {v:.4g}" for k, v in values.items() if isinstance(v, (int, float))
-                              and not isinstance(v, bool))
-            section.items.append(Note(f"{name}: {shown}" if shown else f"{name}: no numbers"))
-    section.items += run_figures.run_figures(ts, run_dir.name)
-    report = Report(f"Run report: {run_dir.name}", _generated(), __version__, [], [section])
+    record = run_tables.read_run(run_dir, ts)
+    limits = _study_limits(run_dir)
+    title = run_tables.run_title(record)
+    section = Section("run", f"Run {run_dir.name}: {title}")
+    section.items += [run_tables.run_table(record, "run"), run_tables.indices_table(record, ts, "run-indices",
+                                                                                     limits=limits)]
+    section.items += run_figures.run_figures(ts, run_dir.name, limits.get(ABSORBED_POWER, PAPER_THRESHOLDS[ABSORBED_POWER]),
+                                             label=title)
+    report = Report(f"Run report: {title}", _generated(), __version__, [], [section])
     _number_figures(report)
     out = Path(out_dir) if out_dir else run_dir
     out.mkdir(parents=True, exist_ok=True)
     return write_html(report, out / "run_report.html")
+
+
+def _study_limits(run_dir: Path) -> dict[str, float]:
+    """The limits of the study a run folder belongs to (``<study>/runs/<key>/``: its study.json
+    ``thresholds``), else none (the paper's apply)."""
+    import json
+
+    path = run_dir.resolve().parent.parent / "study.json"
+    try:
+        limits = json.loads(path.read_text(encoding="utf-8")).get("thresholds") if path.is_file() else None
+    except (OSError, ValueError, AttributeError):
+        return {}
+    return {k: float(v) for k, v in limits.items() if isinstance(v, (int, float))} if isinstance(limits, dict) else {}
 
 
 def load_studies(study_dirs: list[Path]) -> list[StudyData]:
@@ -238,12 +245,14 @@ def _thresholds(data: StudyData, section: Section) -> None:
     if table is None:
         section.items.append(Note(f"{data.name}: no thresholds.json in {data.directory}: no threshold speeds."))
         return
+    banner = headline.smoke_banner(data)
+    table.warnings += [banner.warning] if banner is not None else []
     section.items.append(table)
-    figure = figures.threshold_figure(data)
+    figure = threshold_figures.threshold_figure(data)
     section.items += [figure] if figure else []
     by_model = threshold_tables.by_model_table(data)
     section.items += [by_model] if by_model else []
-    figure = figures.threshold_models_figure(data)
+    figure = threshold_figures.threshold_models_figure(data)
     section.items += [figure] if figure else []
 
 
@@ -263,8 +272,12 @@ def _representative_run(data: StudyData, section: Section) -> None:
     why = f" (the median {resp.split('_')[0]} of the completed training runs)" if resp else ""
     section.items.append(Note(f"{data.name}: training point {run.point}{why}: {where}; folder "
                               f"{data.run_dir(run)}. Any run: run-study report --run RUN_FOLDER."))
-    limit = (data.meta.get("thresholds") or {}).get(ABSORBED_POWER, PAPER_THRESHOLDS[ABSORBED_POWER])
-    section.items += run_figures.run_figures(ts, f"{data.name} point {run.point}", limit)
+    limits = {**PAPER_THRESHOLDS, **(data.meta.get("thresholds") or {})}
+    record = run_tables.read_run(data.run_dir(run), ts)
+    key = f"run-{figures.slug(data.name)}"
+    section.items += [run_tables.run_table(record, key, data.name),
+                      run_tables.indices_table(record, ts, f"{key}-indices", data.name, limits)]
+    section.items += run_figures.run_figures(ts, f"{data.name} point {run.point}", limits[ABSORBED_POWER])
 
 
 def _missing_tables(studies: list[StudyData], sections: dict[str, Section]) -> None:

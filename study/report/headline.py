@@ -8,12 +8,16 @@ from dataclasses import dataclass, field
 from study.report.fidelity import Fidelity, study_fidelity, values_text
 from study.report.inputs import StudyData
 from study.report.roughness import class_label, class_mean_of
-from study.report.tables import Cell, Table, cell, quantity_column, short_of, text_column, variable_column
+from study.report.tables import Cell, Table, cell, label_of, quantity_column, short_of, text_column, variable_column
 from study.report.threshold_tables import (
-    limit_text, ride_entry, ride_limits, selected_model, speed_cells, speed_range, speed_text, speed_value,
+    companions_of, limit_text, ride_entry, ride_limits, selected_model, speed_cells, speed_range, speed_text, speed_value,
 )
 from study.responses import SHOCK
-from study.surrogates.registry import label as model_label, short_label as model_short_label
+from study.surrogates.registry import SURROGATE_NAMES, label as model_label, short_label as model_short_label
+
+#: Keys of the headline's columns of each surrogate alone, and the suffix of a companion's speed.
+MODEL_SPEED_KEYS = frozenset(f"{m}_speed_kmh" for m in SURROGATE_NAMES)
+COMPANION_SPEED_SUFFIX = "_beside_speed_kmh"
 
 
 @dataclass
@@ -26,24 +30,37 @@ class Banner:
     key: str = "smoke-test"
     kind = "banner"
 
+    @property
+    def warning(self) -> str:
+        """The banner as one sentence, for a sheet or file that carries the numbers it warns of."""
+        return f"{self.title.upper()}: {self.text} ({'; '.join(self.reasons)})." if self.reasons else \
+            f"{self.title.upper()}: {self.text}"
+
 
 def headline_items(data: StudyData) -> list:
     """The headline of one study: banner (smoke tests only), headline table, fidelity table."""
     fidelity = study_fidelity(data)
-    items: list = []
-    reasons = fidelity.smoke_reasons()
-    if reasons:
-        items.append(Banner(f"Smoke test: {data.name}",
-                            "This study checks that the chain runs end to end; its numbers are not results. "
-                            "Rerun with the paper's study files (scenarios/paper/) for numbers to use.", reasons,
-                            key=f"smoke-test-{data.name}"))
+    banner = smoke_banner(data, fidelity)
+    items: list = [banner] if banner is not None else []
     table = headline_table(data)
     if table is not None:
+        if banner is not None:
+            table.warnings.append(banner.warning)
         items.append(table)
         sentence = headline_sentence(data, table)
         items += [Sentence(sentence, key=f"answer-{data.name}")] if sentence else []
     items.append(fidelity_table(data, fidelity))
     return items
+
+
+def smoke_banner(data: StudyData, fidelity: Fidelity | None = None) -> Banner | None:
+    """The smoke-test banner of a study whose runs are too few or too short for results, else None."""
+    reasons = (fidelity or study_fidelity(data)).smoke_reasons()
+    if not reasons:
+        return None
+    return Banner(f"Smoke test: {data.name}", "This study checks that the chain runs end to end; its numbers are not "
+                  "results. Rerun with the paper's study files (scenarios/paper/) for numbers to use.", reasons,
+                  key=f"smoke-test-{data.name}")
 
 
 @dataclass
@@ -61,7 +78,7 @@ def headline_sentence(data: StudyData, table: Table) -> str:
         return ""
     keys = [c.key for c in table.columns]
     row = dict(zip(keys, table.rows[len(table.rows) // 2]))
-    alone = [row[k].value for k in keys if k.endswith("_speed_kmh") and k != "speed_kmh" and row[k].value is not None]
+    alone = [row[k].value for k in keys if k in MODEL_SPEED_KEYS and row[k].value is not None]
     where = (f"On an ISO 8608 class {row['iso8608_class'].text.split(' ')[0]} road (Gd(n0) = "
              f"{row[keys[1]].value:.3g} m³)" if "iso8608_class" in row else
              f"Over a {table.columns[0].label.lower()} of {row[keys[0]].value:g} {table.columns[0].unit}")
@@ -75,7 +92,9 @@ def headline_sentence(data: StudyData, table: Table) -> str:
     else:
         what = f"limited below the studied speeds ({speed} km/h)"
     spread = f"; the three surrogates alone give {min(alone):.1f}-{max(alone):.1f} km/h" if len(alone) > 1 else ""
-    return f"{data.name}: {where} the speed is {what}{spread}."
+    beside = "".join(f"; beside it, the {c.label[0].lower()}{c.label[1:]} is {row[c.key].text} km/h"
+                     for c in table.columns if c.key.endswith(COMPANION_SPEED_SUFFIX))
+    return f"{data.name}: {where} the speed is {what}{spread}{beside}."
 
 
 def headline_table(data: StudyData) -> Table | None:
@@ -101,6 +120,10 @@ def headline_table(data: StudyData) -> Table | None:
     cols += [text_column("limiting_index", "Limiting index"), text_column("surrogate", "Surrogate used")]
     cols += [quantity_column(f"{m}_speed_kmh", f"{model_short_label(m)} alone") for m in by_model]
     limits = ride_limits(data)
+    companions = companions_of(rows) if ride else []
+    cols += [quantity_column(f"{n}{COMPANION_SPEED_SUFFIX}", f"Speed at the {limit_text(n, limits[n]).split(' ', 1)[1]} "
+                             f"{label_of(n).lower().replace('driver ', '')} limit" if n in limits else
+                             f"Speed at the {short_of(n)} limit") for n in companions]
     names = list(dict.fromkeys(n for r in rows for n in (r.get("limits") or {}))) if ride else [SHOCK]
     obstacle = data.kind.size_label or "obstacle size"
     caption = (f"{what} per {'road class (at the class mean of Gd(n0))' if ride else obstacle}: the lowest speed at "
@@ -110,7 +133,10 @@ def headline_table(data: StudyData) -> Table | None:
                f"predictive std: the spread of its cross-validation refits, which use fewer points, so the full fit may "
                f"lie outside it) "
                f"(studied speeds {smin:g}-{smax:g} km/h; ≥: not reached up to the top of that range). "
-               "The last columns: the same speed from each surrogate alone. Details in the threshold-speed tables."
+               "Then the same speed from each surrogate alone"
+               + (", and, beside it and not part of it, the speed at which the driver's absorbed power reaches its "
+                  "limit (the NRMM ride criterion; its own surrogate, ≥: not reached)" if companions else "")
+               + ". Details in the threshold-speed tables."
                if smin is not None and smax is not None else f"{what} per {obstacle}.")
     table = Table(f"headline-{data.name}", "Headline", f"Headline: {what.lower()} of {data.name}", caption, cols,
                   study=data.name)
@@ -127,6 +153,9 @@ def headline_table(data: StudyData) -> Table | None:
             other = other_rows[i] if i < len(other_rows) else {}
             other = ride_entry(other) if ride else other
             cells.append(Cell(speed_value(other, smin), speed_text(other, smin, band=False)))
+        for n in companions:
+            entry = (r.get("companions") or {}).get(n) or {}
+            cells.append(Cell(speed_value(entry, smin), speed_text(entry, smin, band=False)))
         table.add_row(cells)
     return table
 

@@ -31,10 +31,12 @@ def class_mean_of(gd_n0_m3: float) -> str | None:
     return next((c for c, mean in ROAD_CLASS_GD_N0_M3.items() if abs(gd_n0_m3 - mean) <= MEAN_TOLERANCE * mean), None)
 
 
-def mark_classes(ax, low_m3: float, high_m3: float, axis: str = "x", inside: bool = False) -> None:
+def mark_classes(ax, low_m3: float, high_m3: float, axis: str = "x", inside: bool = False,
+                 labels: bool = True) -> None:
     """On a plot whose ``axis`` shows Gd(n0) in 1e-4 m³ from ``low_m3`` to ``high_m3``: dotted lines
-    at the class boundaries inside, and the class letters at the class means, on a secondary axis
-    (top or right) or, with ``inside``, written inside the plot (for panels side by side)."""
+    at the class boundaries inside, and (with ``labels``) the class letters at the class means, on a
+    secondary axis (top or right) or, with ``inside``, written inside the plot (for panels side by
+    side)."""
     from matplotlib.ticker import FuncFormatter, NullLocator
 
     inside_bounds = [b for b in ROAD_CLASS_LOWER_BOUND_M3.values() if low_m3 < b < high_m3]
@@ -48,20 +50,22 @@ def mark_classes(ax, low_m3: float, high_m3: float, axis: str = "x", inside: boo
         plain = FuncFormatter(lambda v, _: f"{v:g}")
         scaled.set_major_formatter(plain)
         scaled.set_minor_formatter(FuncFormatter(lambda v, _: f"{v:g}" if f"{v:g}"[0] in "25" else ""))
+    if not labels:
+        return
     if inside:
         for c, m in means:
             x, y = (m * AXIS_FACTOR, 0.03) if axis == "x" else (0.97, m * AXIS_FACTOR)
             transform = ax.get_xaxis_transform() if axis == "x" else ax.get_yaxis_transform()
-            ax.text(x, y, f"ISO {c}", transform=transform, fontsize=6.5, color="white", ha="center" if axis == "x"
+            ax.text(x, y, f"ISO {c}", transform=transform, fontsize=9, color="white", ha="center" if axis == "x"
                     else "right", va="bottom" if axis == "x" else "center", zorder=5,
                     bbox=dict(boxstyle="round,pad=0.15", fc="0.2", ec="none", alpha=0.6))
         return
     secondary = ax.secondary_xaxis("top") if axis == "x" else ax.secondary_yaxis("right")
     (secondary.xaxis if axis == "x" else secondary.yaxis).set_minor_locator(NullLocator())
-    ticks, labels = [m * AXIS_FACTOR for _, m in means], [f"ISO {c}" for c, _ in means]
+    ticks, names = [m * AXIS_FACTOR for _, m in means], [f"ISO {c}" for c, _ in means]
     if axis == "x":
-        secondary.set_xticks(ticks, labels)
-        secondary.tick_params(axis="x", labelsize=7, pad=1)
+        secondary.set_xticks(ticks, names)
+        secondary.tick_params(axis="x", labelsize=9, pad=1)
     else:
-        secondary.set_yticks(ticks, labels)
-        secondary.tick_params(axis="y", labelsize=7, pad=1)
+        secondary.set_yticks(ticks, names)
+        secondary.tick_params(axis="y", labelsize=9, pad=1)

@@ -38,11 +38,22 @@ def speed_range(data: StudyData) -> tuple[float | None, float | None]:
 
 
 def ride_limits(data: StudyData) -> dict[str, float]:
-    """The limit of each index: study.json ``thresholds``, else the ``limit`` thresholds.json records."""
+    """The limit of each index and companion: study.json ``thresholds``, else the ``limit``
+    thresholds.json records."""
     recorded = {name: entry["limit"] for r in (data.thresholds or {}).get("rows", []) if isinstance(r, dict)
-                for name, entry in (r.get("limits") or {}).items()
+                for group in ("limits", "companions") for name, entry in (r.get(group) or {}).items()
                 if isinstance(entry, dict) and isinstance(entry.get("limit"), (int, float))}
     return {**recorded, **(data.meta.get("thresholds") or {})}
+
+
+def companions_of(rows: list[dict]) -> list[str]:
+    """The companion responses (the 6 W absorbed power) that thresholds.json rows have speeds of."""
+    return list(dict.fromkeys(k for r in rows if isinstance(r, dict) for k in (r.get("companions") or {})))
+
+
+def companion_entries(rows: list[dict], name: str) -> list[dict]:
+    """The threshold entry of companion ``name`` in each row ({} where a row has none)."""
+    return [((r.get("companions") or {}).get(name) or {}) if isinstance(r, dict) else {} for r in rows]
 
 
 def limit_text(name: str, limit: float) -> str:
@@ -125,12 +136,22 @@ def _ride_table(data: StudyData, t: dict) -> Table:
     cols += _speed_columns("ride_limited_speed", "Ride-limited speed")
     cols += [text_column("limiting_index", "Limiting index"), text_column("surrogate", "Surrogate of the limiting index")]
     limits = ride_limits(data)
+    companions = companions_of(rows)
+    for name in companions:
+        cols += _speed_columns(f"{name}_speed", f"{short_of(name)} {limit_text(name, limits[name]).split(' ', 1)[1]} "
+                                                "speed" if name in limits else f"{short_of(name)} speed")
     stated = ", ".join(limit_text(n, limits[n]) for n in indices if n in limits)
+    beside = ", ".join(f"{label_of(n).lower()} {limit_text(n, limits[n]).split(' ', 1)[1]}" if n in limits
+                       else label_of(n).lower() for n in companions)
     smin, smax = speed_range(data)
     table = Table("threshold-speeds", "Threshold speeds", f"Threshold speeds on the road, {data.name}",
                   "Per road roughness, the lowest speed at which each ride index reaches its limit "
                   f"({stated or 'limits not recorded'}), from the surrogate selected for it, and the ride-limited "
-                  "speed (the lowest of them). In brackets: the uncertainty band where one was computed (its ends "
+                  "speed (the lowest of them)"
+                  + (f"; beside them, not part of the ride-limited speed, the speed at which the {beside} is "
+                     "reached (the NRMM ride criterion), from its own selected surrogate and band the same way"
+                     if companions else "")
+                  + ". In brackets: the uncertainty band where one was computed (its ends "
                   "are columns of their own in CSV and Excel). ≥: limit not reached up to the top of the studied "
                   f"speed range{f' ({smax:g} km/h)' if smax is not None else ''}, which is then the value; <: "
                   "limit already exceeded at the lowest studied speed, which is then the value; the status "
@@ -144,9 +165,11 @@ def _ride_table(data: StudyData, t: dict) -> Table:
             cells += speed_cells((r.get("limits") or {}).get(name) or {}, smin)
         cells += speed_cells(ride_entry(r), smin)
         limiting = r.get("limiting_index")
-        cells += [cell(short_of(limiting) if limiting else None, cols[-2]),
+        cells += [cell(short_of(limiting) if limiting else None, cols[len(cells)]),
                   cell(model_label(selected_model(data, limiting))
-                       if limiting else None, cols[-1])]
+                       if limiting else None, cols[len(cells) + 1])]
+        for name in companions:
+            cells += speed_cells((r.get("companions") or {}).get(name) or {}, smin)
         table.add_row(cells)
     return table
 
@@ -204,12 +227,15 @@ def by_model_table(data: StudyData) -> Table | None:
                   "The selected surrogate's speed (as in the threshold table, without its band) beside the speed "
                   "each of the three surrogates gives on its own; the spread (largest minus smallest, counting "
                   "≥ and < values at the range end) shows how much the answer depends on the choice of model. "
-                  "Shaded: the selected model.", cols, study=data.name)
+                  "Bold: the selected model."
+                  + (" The rows of P: the 6 W absorbed-power speed, beside the ride indices, not part of the "
+                     "ride-limited speed." if ride and companions_of(t.get("rows", [])) else ""), cols, study=data.name)
     for i, row in enumerate(r for r in t.get("rows", []) if isinstance(r, dict)):
         entries = [(name, (row.get("limits") or {}).get(name) or {}) for name in (row.get("limits") or {})] if ride \
             else [(SHOCK, row)]
         if ride:
             entries.append((RIDE_LIMITED, ride_entry(row)))
+            entries += [(name, entry) for name, entry in (row.get("companions") or {}).items()]
         for name, entry in entries:
             selected = selected_model(data, name) if name != RIDE_LIMITED else selected_model(data, row.get("limiting_index"))
             cells = ([cell(row.get(x), cols[0]), cell(class_label(row.get(x)), cols[1]),
@@ -220,8 +246,7 @@ def by_model_table(data: StudyData) -> Table | None:
             values = []
             for m in models:
                 other = by_model[m][i] if i < len(by_model[m]) else {}
-                other = ride_entry(other) if name == RIDE_LIMITED else ((other.get("limits") or {}).get(name) or {}
-                                                                        if ride else other)
+                other = ride_entry(other) if name == RIDE_LIMITED else (_entry_of(other, name) if ride else other)
                 value = speed_value(other, smin)
                 values += [value] if value is not None else []
                 css = "best" if m == selected else ""
@@ -231,3 +256,8 @@ def by_model_table(data: StudyData) -> Table | None:
             cells.append(cell(spread, cols[-1]))
             table.add_row(cells)
     return table
+
+
+def _entry_of(row: dict, name: str) -> dict:
+    """The threshold entry of ride index or companion ``name`` in a thresholds.json road row."""
+    return (row.get("limits") or {}).get(name) or (row.get("companions") or {}).get(name) or {}

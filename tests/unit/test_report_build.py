@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import json
+import re
 
 import openpyxl
 import pytest
@@ -12,7 +13,7 @@ from test_report_data import write_road_study, write_timeseries, write_wall_stud
 from study.cli import main
 from study.commands.report import default_out
 from study.errors import InputError
-from study.report.build import build_report
+from study.report.build import build_report, build_run_report
 
 OPTIONAL = ("test.csv", "fit.json", "thresholds.json", "passability.json", "verification.json", "assumptions.json")
 
@@ -71,8 +72,8 @@ def test_bare_folder_reports_what_is_missing_and_invents_nothing(tmp_path):
     d = _bare(write_road_study(tmp_path))
     written = build_report([d], d)
     sheets = openpyxl.load_workbook(written["excel"]).sheetnames
-    assert sheets == ["Notes", "Fidelity", "Paper side by side", "Table 1", "Table 6", "Model summary", "Runs",
-                      "Assumptions", "Provenance"]
+    assert sheets == ["Notes", "Fidelity", "Paper side by side", "Table 1", "Table 6", "Run", "Run indices",
+                      "Model summary", "Runs", "Assumptions", "Provenance"]
     html = written["html"].read_text()
     for text in ("no fit.json", "no thresholds.json", "no test.csv", "Table 14 is not shown", "Table 7 is not shown"):
         assert text in html
@@ -111,3 +112,61 @@ def test_run_report_of_one_run_folder(tmp_path, capsys):
     assert stated == np.float64(float(f"{expected:.3g}"))
     assert main(["report", "--run", str(tmp_path)]) == 2  # no timeseries.csv: bad input
     assert "no timeseries.csv" in capsys.readouterr().err
+
+
+def test_a_run_report_opens_with_what_was_run_and_its_indices_against_their_limits(tmp_path):
+    """A study's run folder (scenario.json, summary.json, responses.json): the title and first table
+    say road, class, speed and outcome; the indices stand in display units beside the study's limits
+    with the comfort class; a wheel load below zero is said and marked."""
+    import numpy as np
+
+    from study.report.run_figures import wheel_loads
+    from study.tables import read_timeseries
+
+    study = write_road_study(tmp_path)
+    run = study / "runs" / "0002abab"
+    run.mkdir()
+    write_timeseries(run / "timeseries.csv", seed=2)
+    ts = read_timeseries(run / "timeseries.csv")
+    ts["load_wheel4_right_n"] = np.where(ts["time_s"] > 1.07, -7.0e3, ts["load_wheel4_right_n"])
+    np.savetxt(run / "timeseries.csv", np.column_stack(list(ts.values())), delimiter=",", header=",".join(ts),
+               comments="", fmt="%.6g")
+    (run / "scenario.json").write_text(json.dumps({
+        "speed_kmh": 37.8, "settle_s": 0.5, "vehicle": {"name": "reference"},
+        "terrain": {"type": "iso8608", "gd_n0_m3": 6.43e-4, "seed": 1, "length_m": 120.0},
+        "solver": {"step_size_s": 1 / 3000, "integrator": "velocity_verlet"}}))
+    (run / "summary.json").write_text(json.dumps({"outcome": "completed", "reason": "", "bodies": 231,
+                                                  "coordinates": 1386, "driving_time_s": 1.5, "distance_m": 15.45,
+                                                  "mean_speed_mps": 10.32, "wall_time_s": 200.5,
+                                                  "real_time_factor": 0.01}))
+    responses = {"y1_driver_av_mps2": 0.8642, "y2_driver_awz_mps2": 0.8109, "y3_travel_rms_m": 0.01503,
+                 "y4_gunner_av_mps2": 0.6084, "y5_shock_peak_mps2": 2.641, "driver_absorbed_power_w": 0.4857,
+                 "wheel_load_peak_n": 9.298e4}
+    (run / "responses.json").write_text(json.dumps({"outcome": "completed", "responses": responses}))
+    meta = json.loads((study / "study.json").read_text())
+    (study / "study.json").write_text(json.dumps(dict(meta, thresholds=dict(meta["thresholds"], y1_driver_av_mps2=0.8))))
+    html = build_run_report(run).read_text()
+    title = "ISO 8608 random road, class D at 37.8 km/h: completed"
+    assert f"<title>Run report: {title}</title>" in html and "0002abab" not in html.split("<h1>")[1].split("</h1>")[0]
+    cells = [re.sub(r"<[^>]+>", "", c).strip() for c in re.findall(r"<td[^>]*>(.*?)</td>", html, re.S)]
+    row = {cells[i]: cells[i + 1] for i in range(len(cells) - 1)}
+    assert row["Terrain"] == "ISO 8608 random road, class D (Gd(n0) = 6.43e-04 m³), seed 1, length 120 m"
+    assert row["Speed"] == "37.8 km/h set, 37.2 km/h on average" and row["Outcome"] == "completed"
+
+    def index_row(label):
+        i = cells.index(label)
+        return cells[i:i + 8]
+
+    assert index_row("y2 driver vertical weighted RMS")[2:] == ["0.811", "m/s²", "0.69", "1.18",
+                                                                "above the limit by 18 %", "—"]
+    # the study's own limit (0.8 m/s²), not the paper's 1 m/s², and the comfort class of the total value
+    assert index_row("y1 driver total weighted RMS")[4:] == ["0.8", "1.08", "above the limit by 8 %",
+                                                             "fairly uncomfortable"]
+    assert index_row("y3 wheel-1 dynamic travel RMS")[2:5] == ["15", "mm", "120"]
+    assert index_row("Road-wheel vertical load, largest")[2:4] == ["93", "kN"]
+    low = min(wheel_loads(read_timeseries(run / "timeseries.csv")), key=lambda w: w.low_n)
+    lowest = next(c for c in cells if c.startswith("Road-wheel vertical load, lowest"))
+    assert lowest == f"Road-wheel vertical load, lowest (wheel 4 right at {low.low_s:.2f} s)"
+    assert index_row(lowest)[2:] == ["-7", "kN", "0", "—", "below zero on 1 wheel: the contact pulls", "—"]
+    assert 'class="over-limit num"' in html and "1 wheel load goes below zero" in html
+    assert "summary.json:" not in html and "responses.json:" not in html  # no key=value dumps

@@ -112,11 +112,22 @@ def test_a_short_study_is_flagged_as_a_smoke_test(tmp_path):
         doc = json.loads(scenario.read_text())
         scenario.write_text(json.dumps(dict(doc, duration_s=1.5)))
     (d / "test.csv").write_text("\n".join((d / "test.csv").read_text().splitlines()[:4]) + "\n")
-    html = build_report([d], tmp_path / "out")["html"].read_text()
+    written = build_report([d], tmp_path / "out")
+    html = written["html"].read_text()
     banner = html[html.index('<div class="banner"'):]
     banner = banner[:banner.index("</div>")]
     assert "Smoke test: uneven_road" in banner and "1.5 s driven" in banner and "3 test points" in banner
     assert "R² and relative RMSE are taken on 3 test points" in html
+    # every sheet and CSV that carries the headline numbers carries the warning too
+    import openpyxl
+
+    book = openpyxl.load_workbook(written["excel"])
+    for sheet in ("Headline", "Threshold speeds"):
+        assert book[sheet].cell(row=2, column=1).value.startswith("SMOKE TEST: UNEVEN_ROAD: This study checks"), sheet
+        assert "1.5 s driven" in book[sheet].cell(row=2, column=1).value
+    assert "Smoke test" not in str(book["Table 6"].cell(row=2, column=1).value)
+    for name in ("headline-uneven_road.csv", "threshold-speeds.csv"):
+        assert "\n# warning: SMOKE TEST: UNEVEN_ROAD" in (written["tables"] / name).read_text(), name
 
 
 def test_obstacle_reports_have_their_tables_and_figures(pages):
@@ -137,6 +148,9 @@ def test_side_by_side_gives_the_papers_numbers_and_ours(reports):
     assert (float(second["paper"]), float(second["this_model"]), float(second["difference"])) == (1.09, 1.09, 0)
     bodies = rows[("Model", "Rigid bodies")]
     assert (float(bodies["paper"]), float(bodies["this_model"]), float(bodies["difference"])) == (231, 231, 0)
+    # 1,386 coordinates of 231 bodies: 6 each, a node with a rotation vector (study/vehicle/assembly.py)
+    dof = rows[("Model", "Degrees of freedom (ours: ODE2 coordinates, 6 per rigid body: position and rotation vector)")]
+    assert float(dof["this_model"]) == 1386
     trench_runs = rows[("Design (trench)", "Training runs")]
     assert float(trench_runs["this_model"]) == 64 and float(trench_runs["difference"]) == 0
     peak = rows[("Peaks", "Hull CoM vertical acceleration peak, 2.7 m trench")]

@@ -118,7 +118,7 @@ def test_threshold_figure_draws_a_band_that_does_not_hold_the_estimate():
     # the trench study's 2.6 m row: the fold models (the band) all cross below the full model's estimate
     from types import SimpleNamespace
 
-    from study.report.figures import threshold_figure
+    from study.report.threshold_figures import threshold_figure
     from study.study_kinds import KINDS
 
     rows = [{"width_m": 2.5, "speed_kmh": None, "status": "below_studied_range", "limit": 25.0},
@@ -130,3 +130,35 @@ def test_threshold_figure_draws_a_band_that_does_not_hold_the_estimate():
                            thresholds={"kind": "obstacle", "size_name": "width_m", "limit_mps2": 25.0, "rows": rows})
     figure = threshold_figure(data)
     assert figure is not None and "<svg" in figure.svg
+
+
+def test_accuracy_is_in_display_units_and_the_selected_surrogate_is_said_to_be_bold(tmp_path):
+    data = load_study_dir(write_road_study(tmp_path))
+    table = study_tables.cross_validation_table(data, list(data.fit["responses"]), "RMSE / mean(y)")
+    keys = [c.key for c in table.columns]
+    y3 = [dict(zip(keys, row)) for row in table.rows if row[0].text == "y3"]
+    fit = data.fit["responses"]["y3_travel_rms_m"]
+    assert [r["rmse"].value for r in y3] == [pytest.approx(fit[m]["rmse"] * 1000.0) for m in ("prsm", "kriging", "rbfnn")]
+    assert {r["rmse_unit"].text for r in y3} == {"mm"} and "y3 in mm" in table.caption
+    y1 = next(dict(zip(keys, row)) for row in table.rows if row[0].text == "y1")
+    assert y1["rmse"].value == data.fit["responses"]["y1_driver_av_mps2"]["prsm"]["rmse"]  # m/s²: as fitted
+    assert y1["rmse_unit"].text == "m/s²"
+    by_model = threshold_tables.by_model_table(data)
+    assert "Bold: the selected model" in by_model.caption and "Shaded" not in by_model.caption
+    assert any(c.css == "best" for row in by_model.rows for c in row)
+
+
+def test_a_road_studys_table_of_runs_has_the_absorbed_power(tmp_path):
+    """Table 6 gets the driver's absorbed power beside the study's responses; an obstacle study's
+    tables do not."""
+    root = tmp_path
+    road = load_study_dir(write_road_study(root))
+    table = study_tables.points_table(road, road.train)
+    keys = [c.key for c in table.columns]
+    assert keys[1:8] == ["speed_kmh", "gd_n0_m3", "y1_driver_av_mps2", "y2_driver_awz_mps2", "y3_travel_rms_mm",
+                         "y4_gunner_av_mps2", "driver_absorbed_power_w"]
+    column = keys.index("driver_absorbed_power_w")
+    assert [row[column].value for row in table.rows] == [run.values["driver_absorbed_power_w"] for run in road.train]
+    assert "P, the driver absorbed power [W]" in table.caption
+    trench = load_study_dir(write_trench_study(root))
+    assert "driver_absorbed_power_w" not in [c.key for c in study_tables.points_table(trench, trench.train).columns]

@@ -41,15 +41,22 @@ def make_vehicle() -> VehicleSpec:
     return load_vehicle(REFERENCE_VEHICLE)
 
 
+#: The base run of the fake road study: an ISO 8608 road whose Gd(n0) the study varies.
+ROAD_BASE = {"name": "fake-road", "terrain": {"type": "iso8608", "gd_n0_m3": 2.56e-4, "length_m": 80.0,
+                                              "lead_in_m": 5.0, "ramp_in_m": 5.0},
+             "speed_kmh": 20.0, "duration_s": 1.0, "settle_s": 0.2, "sample_rate_hz": 250.0}
+
+
 @dataclass
 class FakeStudy:
-    """The two members run_study needs: ``study`` and ``scenario_for``."""
+    """The two members run_study needs: ``study`` and ``scenario_for`` (on ``base``)."""
 
     study: StudyFile
     vehicle: VehicleSpec
+    base: dict = None
 
     def scenario_for(self, point: dict[str, float]) -> RunScenario:
-        data = json.loads(json.dumps(BASE))
+        data = json.loads(json.dumps(self.base or BASE))
         paths = {v.name: v.path for v in self.study.variables}
         for name, value in point.items():
             set_dotted(data, paths[name], float(value))
@@ -66,6 +73,29 @@ def fake_study(speed_max: float = 30.0, test_count: int = 3, method: str = "grid
         design=design, test_points={"count": test_count, "seed": 7},
         responses=["y5_shock_peak_mps2"], report={"evaluation_start_s": start_s})
     return FakeStudy(study, make_vehicle())
+
+
+def fake_road_study() -> FakeStudy:
+    """A road study on the fake simulation: speed 10-40 km/h x Gd(n0) at the ISO 8608 class means B-D,
+    3 x 3 grid, no test points, one ride index (y2, to fit few surrogates). The driver's absorbed power of :func:`fake_responses` reaches 6 W at
+    25 km/h on the class D road and not below 50 km/h on the others (:func:`severity`)."""
+    study = StudyFile(
+        name="fake-road", study_type="road", base="unused.yaml",
+        variables=[{"name": "speed_kmh", "path": "speed_kmh", "min": 10.0, "max": 40.0, "levels": 3},
+                   {"name": "gd_n0_m3", "path": "terrain.gd_n0_m3", "min": 6.4e-5, "max": 1.024e-3, "levels": 3}],
+        design={"method": "grid"}, test_points={"count": 0}, responses=["y2_driver_awz_mps2"],
+        report={"evaluation_start_s": 0.2})
+    return FakeStudy(study, make_vehicle(), ROAD_BASE)
+
+
+def severity(scenario: RunScenario) -> float:
+    """What scales the fake accelerations besides speed: the trench width or wall height [m], or on a
+    road 0.8 sqrt(Gd(n0) / 2.56e-4 m³) (so that the driver's seat RMS is 0.0283 m/s² per km/h on the
+    class C road, twice that on class D)."""
+    terrain = scenario.terrain
+    if terrain.type == "iso8608":
+        return 0.8 * float(np.sqrt(terrain.gd_n0_m3 / 2.56e-4))
+    return getattr(terrain, "width_m", None) or terrain.height_m
 
 
 def fake_simulate(scenario: RunScenario, progress: bool = False, log=None) -> RunResult:
@@ -144,8 +174,7 @@ def run_id(scenario: dict) -> list[float]:
 
 def _signals(scenario: RunScenario, drive_s: float) -> dict[str, np.ndarray]:
     t = np.arange(int(drive_s * scenario.sample_rate_hz)) / scenario.sample_rate_hz
-    size_m = getattr(scenario.terrain, "width_m", None) or scenario.terrain.height_m  # trench or wall
-    amplitude = 0.05 * scenario.speed_kmh * size_m
+    amplitude = 0.05 * scenario.speed_kmh * severity(scenario)
     wave = np.sin(2 * np.pi * 2.0 * t)
     side = 0.1 * amplitude * np.cos(2 * np.pi * 1.5 * t)
     return {"time_s": t, "speed_mps": np.full_like(t, scenario.speed_mps),
