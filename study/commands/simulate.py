@@ -1,7 +1,8 @@
 """``run-study simulate SCENARIO --out DIR``: one run of the full model.
 
-Writes ``DIR/timeseries.csv`` (``time_s`` and channels with the unit in the name) and
-``DIR/summary.json`` (model size, solver settings, wall time, real-time factor, outcome, reason).
+Writes ``DIR/timeseries.csv`` (``time_s`` and channels with the unit in the name),
+``DIR/summary.json`` (model size, solver settings, wall time, real-time factor, outcome, reason) and
+``DIR/scenario.json`` (the run as simulated, which ``run-study report --run DIR`` states).
 A run that diverges or gets stuck is written with its outcome and reason: exit code 1 for
 ``failed``, 0 for ``completed`` and ``not_passed`` (a vehicle that does not pass is a result).
 """
@@ -14,7 +15,7 @@ from pathlib import Path
 from study.config.loader import load_run_scenario
 from study.config.scenario import RunScenario, semantic_problems
 from study.errors import EXIT_OK, EXIT_RUNTIME, InputError, Problem
-from study.files import check_output_dir
+from study.files import check_output_dir, write_json
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -34,12 +35,14 @@ def run(args: argparse.Namespace) -> int:
 
     result = simulate(scenario, progress=not args.quiet and sys.stderr.isatty())
     result.write(out)
+    write_json(Path(out) / "scenario.json", scenario.model_dump(mode="json"))  # what was run, for report --run
     s = result.summary
     print(f"{scenario.name}: {result.outcome}" + (f" ({result.reason})" if result.reason else ""))
     for key in ("bodies", "coordinates", "simulated_time_s", "wall_time_s", "real_time_factor"):
         if key in s:
             print(f"  {key}: {s[key]}")
-    print(f"  written: {Path(args.out) / 'timeseries.csv'}, {Path(args.out) / 'summary.json'}")
+    print(f"  written: {Path(args.out) / 'timeseries.csv'}, {Path(args.out) / 'summary.json'}, "
+          f"{Path(args.out) / 'scenario.json'}")
     return EXIT_RUNTIME if result.outcome == "failed" else EXIT_OK
 
 

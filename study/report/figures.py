@@ -171,6 +171,7 @@ def prediction_figure(data: StudyData) -> Figure | None:
     The prediction is the surrogate's surface in fit.json interpolated bilinearly at the test point
     (the report refits nothing); on the 41 x 41 grids the pipeline writes, that is within the
     surface's own curvature over 1/40 of the range."""
+    from matplotlib.ticker import MaxNLocator
     from scipy.interpolate import RegularGridInterpolator
 
     if not data.fit or not data.test:
@@ -190,7 +191,7 @@ def prediction_figure(data: StudyData) -> Figure | None:
     key = f"figure-predicted-{slug(data.name)}"
     with rc(key):
         fig, axes = new_figure(3.6, cols=len(panels), share_y=False, left_in=0.8, right_in=LEGEND_WIDTH_IN,
-                               top_in=0.4, wspace=0.3)
+                               top_in=0.4, wspace=0.5)
         axes = np.atleast_1d(axes)
         handles = {}
         for ax, (resp, tests, surfaces) in zip(axes, panels):
@@ -213,6 +214,8 @@ def prediction_figure(data: StudyData) -> Figure | None:
             ax.set_ylim(low - pad, high + pad)
             ax.set_title(short_of(resp))
             ax.set_xlabel(f"simulated [{unit}]")
+            ax.xaxis.set_major_locator(MaxNLocator(4))
+            ax.yaxis.set_major_locator(MaxNLocator(5))
         axes[0].set_ylabel("predicted")
         legend_beside(axes[-1], handles=list(handles.values()))
         svg = svg_markup(fig, key, "predicted against simulated at the test points")

@@ -23,7 +23,7 @@ from study.report.tables import short_of, variable_label
 from study.report.threshold_tables import (companion_entries, companions_of, limit_text, ride_entry, ride_limits,
                                            speed_range)
 from study.responses import SHOCK
-from study.surrogates.registry import label as model_label
+from study.surrogates.registry import short_label as model_short_label
 
 MARKERS = ("o", "s", "D", "v", "P", "X")
 WITHIN, ABOVE, BELOW = "within_range", "above_studied_range", "below_studied_range"
@@ -108,7 +108,7 @@ def threshold_models_figure(data: StudyData) -> Figure | None:
     curves = [Curve("selected surrogates", "selected", UNDERLAY, entries(t.get("rows", [])))]
     for model, rows in by_model.items():
         style = model_style(model)
-        curves.append(Curve(f"{model_label(model)} alone", model_label(model).split(" (")[0],
+        curves.append(Curve(f"{model_short_label(model)} alone", model_short_label(model),
                             dict(color=style["color"], marker=style["marker"], lw=1.2, zorder=3), entries(rows)))
     what = "Ride-limited speed" if ride else "Rated speed"
     key = f"figure-threshold-models-{slug(data.name)}"

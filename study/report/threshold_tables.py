@@ -141,16 +141,15 @@ def _ride_table(data: StudyData, t: dict) -> Table:
         cols += _speed_columns(f"{name}_speed", f"{short_of(name)} {limit_text(name, limits[name]).split(' ', 1)[1]} "
                                                 "speed" if name in limits else f"{short_of(name)} speed")
     stated = ", ".join(limit_text(n, limits[n]) for n in indices if n in limits)
-    beside = ", ".join(f"{label_of(n).lower()} {limit_text(n, limits[n]).split(' ', 1)[1]}" if n in limits
-                       else label_of(n).lower() for n in companions)
+    beside = ", ".join(f"{label_of(n).lower()} reaches {limit_text(n, limits[n]).split(' ', 1)[1]}" if n in limits
+                       else f"{label_of(n).lower()} reaches its limit" for n in companions)
     smin, smax = speed_range(data)
     table = Table("threshold-speeds", "Threshold speeds", f"Threshold speeds on the road, {data.name}",
                   "Per road roughness, the lowest speed at which each ride index reaches its limit "
                   f"({stated or 'limits not recorded'}), from the surrogate selected for it, and the ride-limited "
                   "speed (the lowest of them)"
-                  + (f"; beside them, not part of the ride-limited speed, the speed at which the {beside} is "
-                     "reached (the NRMM ride criterion), from its own selected surrogate and band the same way"
-                     if companions else "")
+                  + (f"; beside them, not part of the ride-limited speed, the speed at which the {beside} (the "
+                     "NRMM ride criterion), from its own selected surrogate and band the same way" if companions else "")
                   + ". In brackets: the uncertainty band where one was computed (its ends "
                   "are columns of their own in CSV and Excel). ≥: limit not reached up to the top of the studied "
                   f"speed range{f' ({smax:g} km/h)' if smax is not None else ''}, which is then the value; <: "

@@ -170,3 +170,31 @@ def test_a_run_report_opens_with_what_was_run_and_its_indices_against_their_limi
     assert index_row(lowest)[2:] == ["-7", "kN", "0", "—", "below zero on 1 wheel: the contact pulls", "—"]
     assert 'class="over-limit num"' in html and "1 wheel load goes below zero" in html
     assert "summary.json:" not in html and "responses.json:" not in html  # no key=value dumps
+
+
+def test_a_simulate_folder_says_what_was_run_and_gets_its_indices_computed(tmp_path, monkeypatch, capsys):
+    """run-study simulate writes scenario.json beside its signals; report --run of that folder states
+    the road, its class and speed, and computes the indices from timeseries.csv (no responses.json)."""
+    from pathlib import Path
+
+    import study.simulate
+    from study.metrics.indices import ResponseSettings, compute_responses
+    from study.results import RunResult
+    from study.tables import read_timeseries
+
+    write_timeseries(tmp_path / "source.csv", seed=3)
+    ts = read_timeseries(tmp_path / "source.csv")
+    ts["travel_wheel1_m"] = 0.01 * ts["driver_az_mps2"]
+    monkeypatch.setattr(study.simulate, "simulate", lambda scenario, **kw: RunResult(
+        "completed", timeseries=ts, summary={"outcome": "completed", "bodies": 231, "coordinates": 1386}))
+    road = Path(__file__).resolve().parents[2] / "scenarios" / "checks" / "road_C_30kmh.yaml"
+    out = tmp_path / "run"
+    assert main(["simulate", str(road), "--out", str(out)]) == 0
+    assert "scenario.json" in capsys.readouterr().out
+    assert json.loads((out / "scenario.json").read_text())["speed_kmh"] == 30.0
+    html = build_run_report(out).read_text()
+    assert "<title>Run report: ISO 8608 random road, class C at 30.0 km/h: completed</title>" in html
+    assert "computed from timeseries.csv here (no responses.json)" in html
+    y2 = compute_responses(read_timeseries(out / "timeseries.csv"), ResponseSettings())["y2_driver_awz_mps2"]
+    cells = [re.sub(r"<[^>]+>", "", c).strip() for c in re.findall(r"<td[^>]*>(.*?)</td>", html, re.S)]
+    assert cells[cells.index("y2 driver vertical weighted RMS") + 2] == f"{y2:.3g}"
