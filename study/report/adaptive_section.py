@@ -17,6 +17,7 @@ import numpy as np
 from study.report.figures import Figure, axis_label, slug
 from study.report.plotting import LEGEND_WIDTH_IN, legend_beside, new_figure, rc, svg_markup
 from study.report.inputs import StudyData
+from study.report.study_tables import shown_responses
 from study.report.tables import Cell, Table, cell, label_of, quantity_column, short_of, text_column, variable_column
 
 ADAPTIVE_JSON = "adaptive.json"
@@ -125,10 +126,12 @@ def scatter_sentence(document: dict) -> str:
 
 
 def order_table(data: StudyData, document: dict) -> Table:
-    """Every evaluated point in the order chosen: order, batch, variables, outcome, responses."""
+    """Every evaluated point in the order chosen: order, batch, variables, outcome, and the responses: those
+    the design located, then the study's others (on a road the driver's absorbed power too)."""
     points = document.get("points", [])
     names = [k for k in (points[0] if points else {}) if k not in ("order", "batch", "outcome", "run_key")]
     responses = list(document.get("limits", {}))
+    responses += [r for r in shown_responses(data) if r not in responses]  # on a road, the absorbed power too
     cols = [quantity_column("order", "Order"), quantity_column("batch", "Batch"),
             *(variable_column(data, n) for n in names), text_column("outcome", "Outcome"),
             *(quantity_column(r, short_of(r)) for r in responses)]

@@ -32,7 +32,7 @@ UNKNOWN_MODEL_STYLE = dict(marker="x", color="0.3")
 #: Colour levels of a response surface: about this many, at round steps.
 SURFACE_LEVELS = 12
 #: Size [in] of a response-surface figure: its height, and the widest a panel gets (one surrogate).
-SURFACE_HEIGHT_IN = 4.3
+SURFACE_HEIGHT_IN = 4.2
 SURFACE_PANEL_IN = 3.4
 
 
@@ -92,7 +92,7 @@ def _surface_figure(data: StudyData, resp: str, surfaces: dict[str, dict], input
     n = len(grids)
     with rc(key):
         width = min(PAGE_WIDTH_IN, 2.2 + SURFACE_PANEL_IN * n)
-        fig, axes = new_figure(SURFACE_HEIGHT_IN, cols=n, left_in=0.85, right_in=1.35, top_in=0.8, bottom_in=0.65,
+        fig, axes = new_figure(SURFACE_HEIGHT_IN, cols=n, left_in=0.85, right_in=1.35, top_in=0.7, bottom_in=0.65,
                                wspace=0.14, width_in=width)
         axes = np.atleast_1d(axes)
         filled = None
@@ -126,8 +126,8 @@ def _surface_figure(data: StudyData, resp: str, surfaces: dict[str, dict], input
             fig.legend(handles=handles, loc="upper left", bbox_to_anchor=(0.85 / width, 1 - 0.06 / SURFACE_HEIGHT_IN),
                        ncol=len(handles), borderaxespad=0.0)
         svg = svg_markup(fig, key, f"response surfaces of {short_of(resp)}")
-    figures = data.kind.paper.surface_figures if data.kind.paper else ""
-    paper = f"the paper's {figures.format(response=short_of(resp))}" if figures else ""
+    figures = data.kind.paper.surface_figures if data.kind.paper and resp in data.responses else ""
+    paper = f"the paper's {figures.format(response=short_of(resp))}" if figures else ""  # the paper has no P surface
     step = levels[1] - levels[0]
     flagged = "; ".join(f"{model_label(m)} predicts down to {v:.3g} {unit}" for m, v in unphysical.items())
     caption = (f"Prediction of each surrogate over the design space on one colour scale: levels every {step:g} {unit} "

@@ -10,7 +10,7 @@ import openpyxl
 import pytest
 from test_report_data import (
     ROAD_FAILED, ROAD_RESPONSES, TRENCH_OUTCOMES, TRENCH_SPEEDS, TRENCH_WIDTHS, WALL_HEIGHTS, WALL_SPEEDS,
-    built_reports, read_table_csv, write_wall_study,
+    built_reports, read_table_csv, write_road_study, write_wall_study,
 )
 
 from study.report.excel import FIRST_DATA_ROW, HEADER_ROW
