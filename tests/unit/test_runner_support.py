@@ -77,8 +77,9 @@ def fake_study(speed_max: float = 30.0, test_count: int = 3, method: str = "grid
 
 def fake_road_study() -> FakeStudy:
     """A road study on the fake simulation: speed 10-40 km/h x Gd(n0) at the ISO 8608 class means B-D,
-    3 x 3 grid, no test points, one ride index (y2, to fit few surrogates). The driver's absorbed power of :func:`fake_responses` reaches 6 W at
-    25 km/h on the class D road and not below 50 km/h on the others (:func:`severity`)."""
+    3 x 3 grid, no test points, one ride index (y2, to fit few surrogates). The driver's absorbed
+    power of :func:`fake_responses` reaches 6 W at 25 km/h on the class D road and not below 50 km/h
+    on the others (:func:`severity`)."""
     study = StudyFile(
         name="fake-road", study_type="road", base="unused.yaml",
         variables=[{"name": "speed_kmh", "path": "speed_kmh", "min": 10.0, "max": 40.0, "levels": 3},

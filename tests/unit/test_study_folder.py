@@ -211,7 +211,9 @@ def _report_text(folder: Path) -> str:
     text = (folder / "report.html").read_text().replace(str(folder), "DIR")
     text = re.sub(r"[0-9a-f]{64}", "SHA", text)
     text = re.sub(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\+00:00", "TIME", text)
-    text = re.sub(r"<td>wall_time_s</td>\s*<td>[0-9.]+</td>", "WALL", text)  # the study's, in study.json
+    # the study's (study.json) and the sum of its runs' (model summary)
+    walls = r"<td[^>]*>(Wall time of the study \[s\]|Total wall time of the runs)</td>\s*<td class=\"num\">[0-9.,]+</td>"
+    text = re.sub(walls, "WALL", text)
     return re.sub(r">0\.0\d+<", ">WALL<", text)  # the runs' (fake runs take milliseconds)
 
 
