@@ -5,7 +5,7 @@ Exit codes: 0 success, 1 runtime failure, 2 bad input (every problem printed as
 every command). Each subcommand lives in ``study.commands.<name>`` with ``add_arguments(parser)``
 and ``run(args) -> int``; its input is validated before any work. An OS error that reaches this
 level (a full disk, a name too long, a folder that cannot be written) is one line naming the path,
-exit 2 when it comes from a path the user gave and 1 otherwise (:func:`study.errors.os_error_exit_code`).
+exit 2 when it comes from a path the user gave and 1 otherwise (:func:`study.shared.errors.os_error_exit_code`).
 """
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ import sys
 import threading
 
 from study import __version__
-from study.errors import EXIT_BAD_INPUT, EXIT_RUNTIME, InputError, os_error_exit_code, os_error_line
+from study.shared.errors import EXIT_BAD_INPUT, EXIT_RUNTIME, InputError, os_error_exit_code, os_error_line
 
 #: Exit code of an interrupted command (128 + SIGINT, as a shell reports Ctrl-C).
 EXIT_INTERRUPTED = 130

@@ -20,8 +20,8 @@ import argparse
 import os
 from pathlib import Path
 
-from study.errors import EXIT_OK
-from study.files import check_output_dir
+from study.shared.errors import EXIT_OK
+from study.shared.files import check_output_dir
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -44,7 +44,7 @@ def check_report_folder(out: Path, dirs: list[Path]) -> None:
     the one reported: a study folder's report is always its own study's. A combined report of
     several studies goes to a folder of its own."""
     from study.config.loader import is_file
-    from study.errors import InputError, Problem
+    from study.shared.errors import InputError, Problem
     from study.execution.folder import STUDY_JSON
 
     if not is_file(out / STUDY_JSON) or (len(dirs) == 1 and _same_folder(out, dirs[0])):
@@ -71,7 +71,7 @@ def _is_dir(path: Path) -> bool:
 
 
 def run(args: argparse.Namespace) -> int:
-    from study.errors import InputError, Problem
+    from study.shared.errors import InputError, Problem
     from study.report.build import build_report, build_run_report
 
     if args.run:

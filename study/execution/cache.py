@@ -12,7 +12,7 @@ does. The folder is ``runs/<first 16 hex digits of the key>/`` and holds:
 
 - ``scenario.json``: the resolved scenario (what was simulated);
 - ``run.log``: the run's log;
-- ``timeseries.csv``, ``summary.json``: the :class:`~study.results.RunResult`;
+- ``timeseries.csv``, ``summary.json``: the :class:`~study.run.results.RunResult`;
 - ``responses.json``: the run record, written atomically and LAST: its presence (with the full
   key inside) is what marks a finished run. Keys: ``run_key``, ``outcome``, ``reason``,
   ``responses`` (name -> float; only the responses computed), ``wall_time_s``,
@@ -34,13 +34,13 @@ from typing import Any
 import numpy as np
 
 from study import MODEL_VERSION
-from study.files import write_json
-from study.results import OUTCOMES
+from study.run.results import OUTCOMES
+from study.shared.files import write_json
 
 SCENARIO_FILE = "scenario.json"
 RECORD_FILE = "responses.json"
 LOG_FILE = "run.log"
-#: What :meth:`study.results.RunResult.write` writes.
+#: What :meth:`study.run.results.RunResult.write` writes.
 RESULT_FILES = ("timeseries.csv", "summary.json")
 
 #: Hex digits of the key used as the folder name (64 bits).
@@ -79,7 +79,7 @@ def run_folder(runs_root: str | Path, key: str) -> Path:
 def read_record(folder: str | Path, key: str) -> dict | None:
     """The finished run's record, or None when the run has not finished: no readable record, a
     record of another key, or one not of the record's shape (an outcome of
-    :data:`study.results.OUTCOMES`, a text reason, numeric responses), which is run again."""
+    :data:`study.run.results.OUTCOMES`, a text reason, numeric responses), which is run again."""
     try:
         record = json.loads((Path(folder) / RECORD_FILE).read_text(encoding="utf-8"))
     except (OSError, ValueError):
@@ -123,7 +123,7 @@ def discard_unreadable_settled(folder: str | Path) -> list[str]:
     """Remove the settled states in ``folder`` that do not load (truncated, not an ``.npz``, arrays
     or metadata missing, a key that is not the file's); return ``"<file>: <why>"`` for each one.
 
-    A settled state is written atomically (:func:`study.files.atomic_write`), so a file another
+    A settled state is written atomically (:func:`study.shared.files.atomic_write`), so a file another
     worker is writing is never seen half-written, and removing an unreadable one is always safe:
     the next run of its key settles and stores it again."""
     discarded = []

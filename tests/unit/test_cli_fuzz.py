@@ -3,7 +3,7 @@ and vehicle files, CSV tables and study folders. Each call must end with exit co
 (bad input, with a message), never another code, a traceback or an exception out of ``main``, and
 within :data:`EXAMPLE_LIMIT_S` of processor time.
 
-No simulation runs: ``study.simulate.simulate`` returns a short completed run and ``run_study`` is
+No simulation runs: ``study.run.simulate.simulate`` returns a short completed run and ``run_study`` is
 a stub (so ``run`` is fuzzed with ``--no-report``; the study's own checks before any run are in
 tests/unit/test_runner.py).
 The default run tries :data:`EXAMPLES` calls per command (278 in all, about half a minute on two cores);
@@ -34,7 +34,7 @@ from test_scenario_fuzz import _dump, _mutate_structure, _mutate_text  # noqa: E
 
 import study.config.loader as loader  # noqa: E402
 from study.cli import main  # noqa: E402
-from study.results import RunResult  # noqa: E402
+from study.run.results import RunResult  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 #: Most processor time one call may take [s] (a report draws its figures, a fit refits every model for
@@ -103,12 +103,12 @@ def no_simulation_and_cached_vehicle(world):
     loaded once (as in test_scenario_fuzz); every call runs in the fuzz folder, so a relative
     path among the hostile values (``--out 2``) lands there."""
     import study.execution.runner as runner
-    import study.simulate
+    import study.run.simulate
 
     cwd = os.getcwd()
     os.chdir(world["root"])
 
-    patches = [(study.simulate, "simulate", quick_simulate),
+    patches = [(study.run.simulate, "simulate", quick_simulate),
                (runner, "run_study", lambda *args, **kwargs: _Summary()),
                (loader, "load_vehicle", functools.lru_cache(maxsize=8)(loader.load_vehicle))]
     originals = [(module, name, getattr(module, name)) for module, name, _ in patches]

@@ -18,7 +18,7 @@ import pytest
 from test_report_data import write_timeseries
 
 from study.cli import main
-from study.results import RunResult
+from study.run.results import RunResult
 
 REPO = Path(__file__).resolve().parents[2]
 VEHICLE = str(REPO / "scenarios" / "vehicles" / "reference.yaml")
@@ -36,12 +36,12 @@ def _cli(args: list[str], capsys) -> tuple[int, str, str]:
 
 
 def _no_simulation(monkeypatch):
-    import study.simulate
+    import study.run.simulate
 
     def refuse(*args, **kwargs):
         raise AssertionError("a simulation started before the input was checked")
 
-    monkeypatch.setattr(study.simulate, "simulate", refuse)
+    monkeypatch.setattr(study.run.simulate, "simulate", refuse)
 
 
 def _no_study(monkeypatch):
@@ -66,9 +66,9 @@ def test_a_drive_too_short_to_record_is_refused_before_simulating(tmp_path, caps
 
 
 def test_simulate_names_only_the_files_it_wrote(tmp_path, capsys, monkeypatch):
-    import study.simulate
+    import study.run.simulate
 
-    monkeypatch.setattr(study.simulate, "simulate",
+    monkeypatch.setattr(study.run.simulate, "simulate",
                         lambda scenario, progress=False: RunResult("failed", reason="solver error at t = 0"))
     code, out, _ = _cli(["simulate", FLAT, "--out", str(tmp_path), "--quiet"], capsys)
     assert code == 1 and not (tmp_path / "timeseries.csv").exists()

@@ -22,12 +22,12 @@ def _validate(capsys, *paths: Path) -> tuple[int, str]:
 
 def _no_simulation(monkeypatch):
     """Any simulation started fails the test: the refusal must come first."""
-    import study.simulate
+    import study.run.simulate
 
     def refuse(*args, **kwargs):
         raise AssertionError("a simulation started for a scenario that should have been refused")
 
-    monkeypatch.setattr(study.simulate, "simulate", refuse)
+    monkeypatch.setattr(study.run.simulate, "simulate", refuse)
 
 
 def _edit(path: Path, replace: dict[str, str], to: Path | None = None) -> Path:

@@ -18,9 +18,9 @@ sys.path.insert(0, str(Path(__file__).parent))
 import test_runner_support as fake  # noqa: E402
 
 from study.cli import main  # noqa: E402
-from study.errors import InputError  # noqa: E402
+from study.shared.errors import InputError  # noqa: E402
 from study.execution import runner  # noqa: E402
-from study.pipeline import after_study  # noqa: E402
+from study.answers.pipeline import after_study  # noqa: E402
 from study.vehicle.settled import SettledStore  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
@@ -29,7 +29,7 @@ SETTLE_KEY = "5e" * 32
 
 
 def settling_simulate(scenario, progress=False, log=None, settled_dir=None):
-    """A fake run that, like study.simulate, starts from the stored settled state of its key or
+    """A fake run that, like study.run.simulate, starts from the stored settled state of its key or
     settles and stores it (study.vehicle.settled, the real store)."""
     store = SettledStore(settled_dir)
     if store.load(SETTLE_KEY) is None:
@@ -54,9 +54,9 @@ def _valid_npz(path: Path) -> bytes:
 def test_a_settled_state_that_does_not_load_is_settled_again(tmp_path, capsys, monkeypatch, damage):
     """A truncated or random settled/*.npz failed every run that needed it (BadZipFile), still after
     --retry-failed, and nothing pointed at settled/."""
-    import study.simulate
+    import study.run.simulate
 
-    monkeypatch.setattr(study.simulate, "simulate", settling_simulate)
+    monkeypatch.setattr(study.run.simulate, "simulate", settling_simulate)
     out = tmp_path / "study"
     settled = out / runner.SETTLED_DIR
     settled.mkdir(parents=True)
@@ -90,15 +90,15 @@ def test_a_settled_state_damaged_during_a_study_is_discarded_by_the_run_that_mee
         def info(self, *args):
             pass
 
-    import study.simulate
+    import study.run.simulate
 
-    original = study.simulate.simulate
-    study.simulate.simulate = settling_simulate
+    original = study.run.simulate.simulate
+    study.run.simulate.simulate = settling_simulate
     try:
         result = runner.simulate_sharing_settled(fake.fake_study().scenario_for({"width_m": 2.0, "speed_kmh": 10.0}),
                                                  log=Log(), settled_dir=str(settled))
     finally:
-        study.simulate.simulate = original
+        study.run.simulate.simulate = original
     assert result.outcome == "completed" and SettledStore(settled).load(SETTLE_KEY) is not None
     assert len(messages) == 1 and path.name in messages[0] and "discarded, settling again" in messages[0]
 
