@@ -338,23 +338,14 @@ def build_model(sc, contact_families=None):
                             road_width_m=spec.track.gauge_m + spec.track.width_m + 2 * PAVEMENT_MARGIN_M)
     x_hi = min(float(terrain.length_m) + 0.0, sc.speed_kmh / 3.6 * float(sc.drive_time_s) + 20.0)
     x_range = (-10.0, max(x_hi, 15.0))
-    pts, tris, mu = _crop(terrain.mesh, *x_range)
+    ground = terrain.surface.crop(*x_range)
+    mesh = ground.mesh()
     foot = np.linspace(-3.0, 3.0, 25)
     start_z = float(np.max(terrain.height(foot[:, None], np.array([[-0.5], [0.5]]).T * spec.track.gauge_m)))
-    model = build_vehicle(spec, pts, tris, mu, start_height_m=start_z,
+    model = build_vehicle(spec, ground, start_height_m=start_z,
                           friction_regularisation_mps=sol.friction_regularisation_mps,
                           cell_size_m=sol.contact_cell_size_m, x_range_m=x_range,
                           arm_tilt_inertia_scale=sol.arm_tilt_inertia_scale,
-                          contact_families=ALL_FAMILIES if contact_families is None else frozenset(contact_families))
-    model.contact.computeContactForces = True
-    return terrain, (pts, tris, mu), model
-
-
-def _crop(mesh, x_lo: float, x_hi: float):
-    """Triangles of ``mesh`` touching lo <= x <= hi: points (N, 3), triangles (M, 3), friction (M,)."""
-    tri = np.asarray(mesh.triangles)
-    x = np.asarray(mesh.points)[tri, 0]
-    keep = (x.max(axis=1) >= x_lo) & (x.min(axis=1) <= x_hi)
-    tri, mu = tri[keep], np.asarray(mesh.friction)[keep]
-    used, inverse = np.unique(tri, return_inverse=True)
-    return np.asarray(mesh.points)[used], inverse.reshape(tri.shape), mu
+                          contact_families=ALL_FAMILIES if contact_families is None else frozenset(contact_families),
+                          contact_path=sol.contact)
+    return terrain, (mesh.points, mesh.triangles, mesh.friction), model

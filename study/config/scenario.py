@@ -93,6 +93,12 @@ def semantic_problems(run: _RunFields) -> list[tuple[str, str]]:
     if position is not None and position >= run.terrain.length_m:
         problems.append(("terrain.position_m",
                          f"obstacle at {position:g} m lies beyond the end of the road ({run.terrain.length_m:g} m)"))
+    vehicle = getattr(run, "vehicle", None)
+    if isinstance(vehicle, VehicleSpec) and run.solver.contact == "general" and vehicle.contact.ground_friction_decay_spm:
+        problems.append(("solver.contact",
+                         f"the vehicle's contact.ground_friction_decay_spm is {vehicle.contact.ground_friction_decay_spm:g} "
+                         "s/m, which Exudyn's GeneralContact cannot apply (one Coulomb coefficient per material pair): "
+                         "use contact 'vehicle' or a vehicle file with 0"))
     return problems
 
 

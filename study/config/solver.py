@@ -38,6 +38,12 @@ class SolverSettings(StrictModel):
         "at 4 they drop below the arm rocking in the pivot bushing (2,570 rad/s) and 1/2000 s runs "
         "(h omega_max 1.29), 1.5x faster, with y1-y4 1-2 % below their values at 1/6000 s and y5 7 % below "
         "(model 0.5.0, class C road, 30 km/h; model 0.4.0: 3-5 %, from the friction regularisation).")
+    contact: Literal["vehicle", "general"] = Field(
+        "general",
+        description="Contact path: 'vehicle' (the vehicle's own compiled contact kernel: candidates from the "
+        "topology, Hunt-Crossley laws that never pull, Hertz rims, slip-dependent ground friction; "
+        "study/vehicle/vehicle_contact.py) or 'general' (Exudyn's GeneralContact: linear penalty laws, the "
+        "reference path; study/vehicle/general_contact.py).")
     threads: int = Field(1, ge=1, le=16, description="Solver threads (Exudyn task manager) [-].")
     contact_cell_size_m: float = Field(
         0.3, gt=0, le=10.0, description="Edge length of the contact search tree cells [m] (0.25-0.35 m measured fastest).")

@@ -281,11 +281,21 @@ class Contact(StrictModel):
                                  description="Guide horn/wheel disc face Coulomb coefficient [-].")
     hull_friction: float = Field(0.5, ge=0, le=MAX_FRICTION, description="Hull/ground Coulomb coefficient [-].")
     ground_friction_decay_spm: float = Field(
-        0.0, ge=0, le=0,
-        description="Paper's slip law mu(v) = mu_s exp(-c v): constant c [s/m], its value lost. Not applied: "
-        "Exudyn's GeneralContact has one Coulomb coefficient per material pair (regularised below "
-        "solver.friction_regularisation_mps), so only 0 (mu = mu_s at every slip speed) is accepted, and a "
-        "value that would not act is refused [s/m].")
+        0.0, ge=0, le=10.0,
+        description="Paper's slip law mu(v) = mu_s exp(-c v) of the pads on the ground: constant c [s/m] (its value "
+        "lost in the paper). Applied by the compiled contact path (solver.contact 'vehicle'); Exudyn's GeneralContact "
+        "has one Coulomb coefficient per material pair, so a run on it refuses a value other than 0.")
+    wheel_contact_exponent: float = Field(
+        1.5, ge=1.0, le=3.0,
+        description="Exponent n of the pad/wheel law F = K d^n (compiled path): 1.5, Hertz's point contact of the "
+        "pad sphere on the rubber tyre; K is set so that the tangent stiffness at a pad's static share of the "
+        "wheel load is wheel_stiffness_npm [-].")
+    ground_contact_exponent: float = Field(
+        1.0, ge=1.0, le=3.0, description="Exponent n of the pad/ground law F = k d^n (compiled path) [-].")
+    restitution_impact_speed_mps: float = Field(
+        1.0, gt=0, le=20.0,
+        description="Impact speed at which every pair's coefficient of restitution is stated (compiled path): a "
+        "Hunt-Crossley contact returns e of that impact whatever mass it stops, and more of a slower one [m/s].")
 
 
 class Seats(StrictModel):

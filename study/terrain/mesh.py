@@ -94,6 +94,16 @@ class SurfaceGrid:
         face_top = np.maximum(z00 + v * (z01 - z00), z10 + v * (z11 - z10))
         return np.where(vertical, face_top, sloped)
 
+    def crop(self, x_lo_m: float, x_hi_m: float) -> "SurfaceGrid":
+        """The grid's quads that touch x_lo_m <= x <= x_hi_m [m] (a contiguous run of stations); its mesh
+        is the triangles of :meth:`mesh` touching that range, in the same order."""
+        keep = np.flatnonzero((self.x_m[1:] >= x_lo_m) & (self.x_m[:-1] <= x_hi_m))
+        if len(keep) == 0:
+            raise ValueError(f"no ground between x = {x_lo_m:g} and {x_hi_m:g} m")
+        first, last = int(keep[0]), int(keep[-1]) + 1
+        return SurfaceGrid(self.x_m[first:last + 1], self.y_m, self.z_m[first:last + 1],
+                           self.friction[first:last])
+
     def mesh(self) -> PavementMesh:
         """The triangle mesh: node (s, c) has index s * C + c; triangles ordered along x."""
         stations, columns = self.z_m.shape
@@ -110,6 +120,15 @@ class SurfaceGrid:
         normals /= np.linalg.norm(normals, axis=1, keepdims=True)
         friction = np.repeat(self.friction, 2 * (columns - 1))
         return PavementMesh(points, triangles, normals, friction)
+
+
+def flat_surface(x_min_m: float, x_max_m: float, half_width_m: float, dx_m: float = 5.0,
+                 friction: float = 0.9) -> SurfaceGrid:
+    """Level ground at z = 0 from ``x_min_m`` to ``x_max_m``, |y| <= ``half_width_m``, stations every
+    ``dx_m`` or less [m], one friction coefficient [-]."""
+    x = np.linspace(x_min_m, x_max_m, max(int(np.ceil((x_max_m - x_min_m) / dx_m)), 1) + 1)
+    y = np.array([-half_width_m, half_width_m])
+    return SurfaceGrid(x, y, np.zeros((len(x), 2)), np.full(len(x) - 1, friction))
 
 
 def lateral_columns(road_width_m: float, track_gauge_m: float | None, max_dy_m: float) -> np.ndarray:

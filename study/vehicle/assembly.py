@@ -1,10 +1,12 @@
 """The Exudyn system a vehicle is built into, and the few ways a part is added to it.
 
-:class:`Assembly` holds the system, its one ``GeneralContact`` and the contact laws
-(:mod:`study.vehicle.contact`); the subsystem modules (hull, sprocket, idler, suspension, rollers,
-track) add their bodies, bushings and contact primitives through it. Every body is a rigid body on
-a Lie-group rotation-vector node (for the explicit integrator); every joint is a stiff
-``RigidBodySpringDamper`` bushing in the joint frame :data:`JOINT_FRAME`.
+:class:`Assembly` holds the system and the contact primitives the subsystem modules (hull, sprocket,
+idler, suspension, rollers, track) declare through it: spheres on bodies and dual-wheel rims. The
+builder then hands them to the contact path the solver settings select (the compiled kernel of
+:mod:`study.vehicle.vehicle_contact`, or Exudyn's ``GeneralContact`` of
+:mod:`study.vehicle.general_contact`). Every body is a rigid body on a Lie-group rotation-vector node
+(for the explicit integrator); every joint is a stiff ``RigidBodySpringDamper`` bushing in the joint
+frame :data:`JOINT_FRAME`.
 """
 from __future__ import annotations
 
@@ -15,9 +17,8 @@ import numpy as np
 
 from study.config.vehicle import VehicleSpec
 from study.vehicle import geometry
-from study.vehicle.contact import ALL_FAMILIES, RIM, add_ground, contact_laws, family_of, set_friction_pairings
+from study.vehicle.contact import ALL_FAMILIES, RIM, family_of, linear_laws
 from study.vehicle.exu import RigidBodyInertia, exu, items
-from study.vehicle.meshes import dual_wheel_mesh
 
 GRAVITY_MPS2 = 9.81
 
@@ -44,6 +45,33 @@ class Body:
 
 
 @dataclass(frozen=True)
+class Sphere:
+    """A contact sphere declared by a subsystem: on ``body`` at body-frame ``local`` (3,) [m], ``radius``
+    [m], of friction ``material`` (:mod:`study.vehicle.contact`); ``damped``: this partner carries
+    the pair's damping in the reference path (a bump stop's hull sphere)."""
+
+    body: Body
+    local: tuple
+    radius: float
+    material: int
+    damped: bool = False
+
+
+@dataclass(frozen=True)
+class RimPrimitive:
+    """A dual-wheel rim declared by a subsystem: two discs about ``body``'s local y axis [m];
+    ``segments`` its facets in the reference path's triangle mesh; ``face_depth_m`` the radial depth
+    of the discs' inner faces the guide horns run on."""
+
+    body: Body
+    radius_m: float
+    disc_width_m: float
+    gap_m: float
+    segments: int
+    face_depth_m: float
+
+
+@dataclass(frozen=True)
 class Rim:
     """The rim dimensions :meth:`Assembly.rim` needs (a dual wheel, or the sprocket hub) [m]."""
 
@@ -64,9 +92,7 @@ class Assembly:
     ``families`` the contact families built (:data:`~study.vehicle.contact.FAMILIES`; fewer only to
     measure what each costs)."""
 
-    def __init__(self, spec: VehicleSpec, ground_points: np.ndarray, ground_triangles: np.ndarray,
-                 ground_friction: np.ndarray, start_height_m: float, friction_regularisation_mps: float,
-                 search_box: tuple[np.ndarray, np.ndarray], cell_size_m: float, arm_tilt_inertia_scale: float,
+    def __init__(self, spec: VehicleSpec, start_height_m: float, arm_tilt_inertia_scale: float,
                  families: frozenset = ALL_FAMILIES):
         self.spec = spec
         self.families = families
@@ -74,39 +100,23 @@ class Assembly:
         self.SC = exu.SystemContainer()
         self.mbs = self.SC.AddSystem()
         self.bodies: list[Body] = []
-        self.spheres = 0
-        self.dynamic_triangles = 0
+        self.sphere_list: list[Sphere] = []
+        self.rim_list: list[RimPrimitive] = []
         self.geo = geometry.side_geometry(spec)
-        self.laws = contact_laws(spec)
+        self.linear_laws = linear_laws(spec)
         self.origin = np.array([0.0, 0.0, geometry.ground_clearance_height(spec) + start_height_m])
-        self.gc = self.mbs.AddGeneralContact()
-        self.gc.frictionProportionalZone = friction_regularisation_mps
-        ground_mu = list(np.unique(ground_friction))
-        set_friction_pairings(self.gc, spec.contact, ground_mu)
-        self.static_triangles = add_ground(self.mbs, self.gc, self.laws, ground_mu, ground_points, ground_triangles,
-                                           ground_friction)
-        lo, hi = search_box
-        self.gc.SetSearchTreeBox(pMin=list(lo), pMax=list(hi))
-        self.gc.SetSearchTreeCellSize(numberOfCells=[max(1, int(math.ceil((h - l) / cell_size_m))) for l, h in zip(lo, hi)])
 
-    def sphere(self, body: Body, local, radius: float, k: float, d: float, material: int) -> None:
-        """A contact sphere at ``local`` (body frame) [m], stiffness [N/m], damping [N s/m]."""
-        if family_of(material) not in self.families:
-            return
-        m = self.mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=body.body, localPosition=list(map(float, local))))
-        self.gc.AddSphereWithMarker(m, radius=radius, contactStiffness=k, contactDamping=d, frictionMaterialIndex=material)
-        self.spheres += 1
+    def sphere(self, body: Body, local, radius: float, material: int, damped: bool = False) -> None:
+        """Declare a contact sphere at ``local`` (body frame) [m] of ``radius`` [m] and friction ``material``."""
+        if family_of(material) in self.families:
+            self.sphere_list.append(Sphere(body, tuple(map(float, local)), float(radius), material, damped))
 
     def rim(self, body: Body, wheel, segments: int) -> None:
-        """Dual-wheel rim and horn faces on ``body`` (axle = local y); stiffness in series with the pad spheres."""
-        if family_of(RIM) not in self.families:
-            return
-        pts, tris = dual_wheel_mesh(wheel.radius_m, wheel.disc_width_m, wheel.gap_m, segments,
-                                    min(0.1, 0.8 * wheel.radius_m))
-        self.gc.AddTrianglesRigidBodyBased(rigidBodyMarkerIndex=body.marker, contactStiffness=self.laws.rim_triangles_k,
-                                           contactDamping=self.laws.rim_triangles_d, frictionMaterialIndex=RIM,
-                                           pointList=pts.tolist(), triangleList=tris.tolist())
-        self.dynamic_triangles += len(tris)
+        """Declare a dual-wheel rim on ``body`` (axle = local y): its discs carry the pads, their inner
+        faces the guide horns."""
+        if family_of(RIM) in self.families:
+            self.rim_list.append(RimPrimitive(body, wheel.radius_m, wheel.disc_width_m, wheel.gap_m, segments,
+                                              min(0.1, 0.8 * wheel.radius_m)))
 
     def body(self, mass: float, inertia, position, rotation=None) -> Body:
         """A rigid body of ``mass`` [kg], principal ``inertia`` (3,) [kg m^2] at world ``position`` [m]."""

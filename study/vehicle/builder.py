@@ -15,11 +15,12 @@ bushing:
   installation angle) and the rotary damper about the pivot axis;
 - tensioner (idler/hull): stiff except along hull x, where a preloaded spring-damper acts.
 
-Contact is one Exudyn ``GeneralContact`` whose laws, materials and ground mesh are
-:mod:`study.vehicle.contact`'s: shoe pad spheres on wheel rims (triangle meshes on the wheel bodies)
-and on the ground (static triangles), guide-horn spheres between the dual discs' inner faces, pin-end
-spheres on the sprocket tooth spheres, hull belly/glacis spheres on the ground, bump-stop spheres
-(arm on hull).
+Contact: the subsystems declare their primitives (shoe pad spheres on the wheel rims and the ground,
+guide-horn spheres between the dual discs' inner faces, pin-end spheres on the sprocket tooth spheres,
+hull belly/glacis spheres on the ground, bump-stop spheres, arm on hull); the contact path of the
+solver settings turns them into forces: ``vehicle`` (default), the compiled kernel of
+:mod:`study.vehicle.vehicle_contact` with the laws of :mod:`study.vehicle.contact`; ``general``, Exudyn's
+``GeneralContact`` (:mod:`study.vehicle.general_contact`), the reference path.
 """
 from __future__ import annotations
 
@@ -31,6 +32,7 @@ from study.config.vehicle import VehicleSpec
 from study.vehicle import geometry
 from study.vehicle.assembly import GRAVITY_MPS2, Assembly, Body
 from study.vehicle.contact import ALL_FAMILIES
+from study.vehicle.general_contact import GeneralContactForces, build_general_contact
 from study.vehicle.exu import items
 from study.vehicle.hull import add_hull
 from study.vehicle.idler import add_idler
@@ -61,9 +63,10 @@ class Side:
 class VehicleModel:
     """A built (and assembled) system with its handles.
 
-    ``hull_origin_m`` world position of the hull CoM at build time (3,); ``wheel_local_m``
-    (count, 3) design road-wheel axle positions in the hull frame (left side); ``counts`` bodies,
-    coordinates, spheres, triangles.
+    ``contact`` the contact path's forces (``system_forces()``: the generalised contact force on every
+    ODE2 coordinate of the last evaluation); ``hull_origin_m`` world position of the hull CoM at build
+    time (3,); ``wheel_local_m`` (count, 3) design road-wheel axle positions in the hull frame (left
+    side); ``counts`` bodies, coordinates, spheres, triangles.
     """
 
     SC: object
@@ -96,36 +99,46 @@ def _side(asm: Assembly, hull: Body, sign: float) -> Side:
     return Side(yc, sprocket, idler, [w for w, _ in stations], [a for _, a in stations], rollers, shoes, lsp, lhu)
 
 
-def build_vehicle(spec: VehicleSpec, ground_points: np.ndarray, ground_triangles: np.ndarray,
-                  ground_friction: np.ndarray, *, start_height_m: float = 0.0,
+def build_vehicle(spec: VehicleSpec, ground, *, start_height_m: float = 0.0,
                   friction_regularisation_mps: float = 0.1, cell_size_m: float = 0.5,
                   x_range_m: tuple[float, float] = (-10.0, 60.0), arm_tilt_inertia_scale: float = 1.0,
-                  contact_families: frozenset = ALL_FAMILIES) -> VehicleModel:
+                  contact_families: frozenset = ALL_FAMILIES, contact_path: str = "general") -> VehicleModel:
     """Build and assemble the vehicle standing at x = 0 on ground of height ``start_height_m``.
 
-    ``ground_points`` (N, 3), ``ground_triangles`` (M, 3), ``ground_friction`` (M,) [m, -]: static
-    ground mesh; ``x_range_m`` the x extent of the contact search box [m];
+    ``ground`` the ground surface (:class:`study.terrain.mesh.SurfaceGrid`, cropped to the run's reach);
+    ``x_range_m`` the x extent of the reference path's contact search box [m]; ``cell_size_m`` its cells;
+    ``friction_regularisation_mps`` the slip speed below which friction is regularised [m/s];
     ``arm_tilt_inertia_scale`` the selective mass scaling of the swing arms' bushing-only rotations
     (:class:`~study.config.solver.SolverSettings`; 1 = the physical inertia); ``contact_families`` the
-    contact families built (all; fewer only to measure their cost).
+    contact families built (all; fewer only to measure their cost); ``contact_path`` "vehicle" (the
+    compiled kernel) or "general" (Exudyn's GeneralContact).
     """
-    z_lo = float(np.min(ground_points[:, 2])) - 1.0
-    z_hi = float(np.max(ground_points[:, 2])) + 4.0
-    box = (np.array([x_range_m[0], -0.5 * spec.track.gauge_m - 2.0, z_lo]),
-           np.array([x_range_m[1], 0.5 * spec.track.gauge_m + 2.0, z_hi]))
-    asm = Assembly(spec, np.asarray(ground_points, float), np.asarray(ground_triangles, int),
-                   np.asarray(ground_friction, float), start_height_m, friction_regularisation_mps, box, cell_size_m,
-                   arm_tilt_inertia_scale, contact_families)
+    asm = Assembly(spec, start_height_m, arm_tilt_inertia_scale, contact_families)
     hull = add_hull(asm)
     sides = [_side(asm, hull, +1.0), _side(asm, hull, -1.0)]
+    mesh = ground.mesh()
+    if contact_path == "general":
+        z_lo = float(np.min(mesh.points[:, 2])) - 1.0
+        z_hi = float(np.max(mesh.points[:, 2])) + 4.0
+        box = (np.array([x_range_m[0], -0.5 * spec.track.gauge_m - 2.0, z_lo]),
+               np.array([x_range_m[1], 0.5 * spec.track.gauge_m + 2.0, z_hi]))
+        gc, static, dynamic = build_general_contact(asm, (mesh.points, mesh.triangles, mesh.friction),
+                                                    friction_regularisation_mps, box, cell_size_m)
+        contact = GeneralContactForces(gc)
+    elif contact_path == "vehicle":
+        from study.vehicle.vehicle_contact import VehicleContact
+        contact = VehicleContact(asm, ground, friction_regularisation_mps)
+        static, dynamic = len(mesh.triangles), 0
+    else:
+        raise ValueError(f"contact_path must be 'vehicle' or 'general', not {contact_path!r}")
     asm.mbs.Assemble()
     for body in asm.bodies:
         body.ode2 = asm.mbs.GetNodeODE2Index(body.node)
     rw = spec.road_wheels
     wheel_local = np.column_stack([rw.x_m, np.full(rw.count, 0.5 * spec.track.gauge_m), np.full(rw.count, rw.z_m)])
     counts = {"bodies": len(asm.bodies), "coordinates": int(asm.mbs.systemData.ODE2Size()),
-              "contact_spheres": asm.spheres, "static_triangles": asm.static_triangles,
-              "dynamic_triangles": asm.dynamic_triangles,
+              "contact_spheres": len(asm.sphere_list), "static_triangles": static,
+              "dynamic_triangles": dynamic, "rims": len(asm.rim_list),
               "shoes_per_track": spec.track.shoes}
-    return VehicleModel(asm.SC, asm.mbs, asm.gc, spec, asm.geo, hull, sides, asm.origin.copy(), wheel_local, counts,
+    return VehicleModel(asm.SC, asm.mbs, contact, spec, asm.geo, hull, sides, asm.origin.copy(), wheel_local, counts,
                         asm.bodies)

@@ -27,13 +27,14 @@ Pairs and who carries the damping (the parallel sum puts it on one partner):
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.optimize import brentq
 
 from study.config.vehicle import Contact, VehicleSpec
-from study.vehicle.exu import items
 from study.vehicle.geometry import hull_contact_spheres
 from study.vehicle.inertia import crank_inertia
 
@@ -81,7 +82,7 @@ def reduced_mass_kg(m1: float, m2: float = math.inf) -> float:
 
 
 @dataclass(frozen=True)
-class ContactLaws:
+class LinearLaws:
     """Stiffness [N/m] and damping [N s/m] of every contact primitive, and the effective masses [kg] used.
 
     ``*_sphere_*`` values go on the sphere markers, ``*_triangles_*`` on the triangle meshes; the pair's
@@ -143,7 +144,7 @@ def hull_contacts_per_row(spec: VehicleSpec) -> int:
     return int(np.sum(np.isclose(centres[:, 0], centres[0, 0])))
 
 
-def contact_laws(spec: VehicleSpec) -> ContactLaws:
+def linear_laws(spec: VehicleSpec) -> LinearLaws:
     """Every contact primitive's stiffness and damping for ``spec`` (see the module docstring).
 
     Effective masses (each body's share, m1 m2 / (m1 + m2) for two bodies):
@@ -183,49 +184,90 @@ def contact_laws(spec: VehicleSpec) -> ContactLaws:
     d_stop = damping_nspm(su.bump_stop_stiffness_npm, masses["bump stop"], damping_ratio(su.bump_stop_restitution))
     idl = spec.idler
     d_tensioner = damping_nspm(idl.tensioner_stiffness_npm, m_tensioner, idl.tensioner_damping_ratio)
-    return ContactLaws(
+    return LinearLaws(
         ground_triangles_k=k_ground_trig, ground_triangles_d=d_ground, pad_sphere_k=k_pad,
         rim_triangles_k=k_rim, rim_triangles_d=d_rim, tooth_sphere_k=k_tooth, tooth_sphere_d=0.5 * d_tooth,
         hull_sphere_k=k_hull, hull_sphere_d=max(d_hull - d_ground, 0.0), stop_sphere_k=k_stop, stop_sphere_d=d_stop,
         tensioner_d=d_tensioner, effective_mass_kg=masses)
 
 
-def set_friction_pairings(gc, contact: Contact, ground_mu: list[float]) -> None:
-    """Coulomb coefficients of every material pair (regularised by the GeneralContact); ``ground_mu``
-    the ground's distinct friction values, material GROUND0 + i each."""
-    n = GROUND0 + len(ground_mu)
-    f = np.zeros((n, n))
+# -- the compiled path's laws: Hunt-Crossley normal force, regularised Coulomb friction ---------------------
+def hunt_crossley_restitution(beta: float) -> float:
+    """Coefficient of restitution e of a Hunt-Crossley contact F = k d^n (1 + alpha d') hit at speed v,
+    as a function of beta = alpha v alone: whatever the mass it stops, the stiffness and the exponent.
 
-    def pair(a, b, mu):
-        f[a, b] = f[b, a] = mu
-
-    pair(PAD, RIM, contact.wheel_friction)
-    pair(HORN, RIM, contact.horn_friction)
-    for g, mu in enumerate(ground_mu):
-        for m in (PAD, HORN, PIN):
-            pair(m, GROUND0 + g, mu)
-        pair(TOOTH, GROUND0 + g, contact.wheel_friction)
-        pair(HULL, GROUND0 + g, contact.hull_friction)
-    gc.SetFrictionPairings(f)
+    m v dv/dd = -k d^n (1 + alpha v) separates, m v dv / (1 + alpha v) = -k d^n dd, and the right side
+    integrates to zero over the impact (d from 0 back to 0), so e solves
+    beta - ln(1 + beta) = -beta e - ln(1 - beta e) (Hunt and Crossley 1975, Trans. ASME J. Appl. Mech.
+    42; the rebound speed stays below 1 / alpha, so the force never reaches its clip at zero)."""
+    if beta <= 0.0:
+        return 1.0
+    lhs = beta - math.log1p(beta)
+    return brentq(lambda e: -beta * e - math.log1p(-beta * e) - lhs, 0.0, (1.0 - 1e-15) / beta, xtol=1e-14)
 
 
-def add_ground(mbs, gc, laws: ContactLaws, ground_mu: list[float], points: np.ndarray, triangles: np.ndarray,
-               friction: np.ndarray) -> int:
-    """The static ground mesh, one triangle set per friction value; returns the triangle count.
+@functools.lru_cache(maxsize=64)
+def hunt_crossley_alpha(restitution_at_speed: float, impact_speed_mps: float) -> float:
+    """The damping factor alpha [s/m] of a Hunt-Crossley contact that returns ``restitution_at_speed``
+    (0 < e <= 1) of an impact at ``impact_speed_mps``: beta = alpha v solves the relation of
+    :func:`hunt_crossley_restitution` for e."""
+    e = restitution_at_speed
+    if not 0.0 < e <= 1.0:
+        raise ValueError(f"coefficient of restitution {e} outside (0, 1]")
+    if e == 1.0:
+        return 0.0
+    beta = brentq(lambda b: b - math.log1p(b) + b * e + math.log1p(-b * e), 1e-12, (1.0 - 1e-15) / e, xtol=1e-14)
+    return beta / impact_speed_mps
 
-    ``points`` (N, 3) [m], ``triangles`` (M, 3) indices, ``friction`` (M,) each triangle's coefficient.
-    """
-    ground = mbs.AddObject(items.ObjectGround())
-    marker = mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=ground, localPosition=[0.0, 0.0, 0.0]))
-    count = 0
-    for g, mu in enumerate(ground_mu):
-        sel = triangles[friction == mu]
-        used = np.unique(sel)
-        remap = np.full(len(points), -1)
-        remap[used] = np.arange(len(used))
-        gc.AddTrianglesRigidBodyBased(
-            rigidBodyMarkerIndex=marker, contactStiffness=laws.ground_triangles_k, contactDamping=laws.ground_triangles_d,
-            frictionMaterialIndex=GROUND0 + g, pointList=points[used].tolist(), triangleList=remap[sel].tolist(),
-            staticTriangles=True)
-        count += len(sel)
-    return count
+
+def static_pad_load_n(spec: VehicleSpec) -> float:
+    """A pad's share of a road wheel's static load [N]: the weight over the wheels of both sides, over
+    the pads of the two shoes a dual wheel stands on (2 lanes x pads_per_lane each)."""
+    wheel_load = spec.total_mass_kg * 9.81 / (2 * spec.road_wheels.count)
+    return wheel_load / (2 * 2 * spec.track.pads_per_lane)
+
+
+def hertz_coefficient(tangent_stiffness_npm: float, load_n: float, exponent: float) -> float:
+    """K [N/m^n] of F = K d^n whose tangent stiffness dF/dd at ``load_n`` is ``tangent_stiffness_npm``:
+    d = n F / k there, K = F / d^n (n = 1: K = k)."""
+    depth = exponent * load_n / tangent_stiffness_npm
+    return load_n / depth ** exponent
+
+
+@dataclass(frozen=True)
+class PairLaw:
+    """One pair's law in the compiled path: F = k d^n (1 + alpha d'), friction mu(v) = mu exp(-decay v)
+    (times the ground's own coefficient when ``ground_mu``). Units: k [N/m^n], alpha [s/m], decay [s/m]."""
+
+    k: float
+    exponent: float
+    alpha: float
+    mu: float
+    decay_spm: float = 0.0
+    ground_mu: bool = False
+
+
+def pair_laws(spec: VehicleSpec) -> dict[str, PairLaw]:
+    """The compiled path's law of every pair (see the module docstring): name -> :class:`PairLaw`."""
+    c, su = spec.contact, spec.suspension
+    v = c.restitution_impact_speed_mps
+
+    def alpha(e: float) -> float:
+        return hunt_crossley_alpha(e, v)
+
+    n_w, n_g = c.wheel_contact_exponent, c.ground_contact_exponent
+    k_wheel = hertz_coefficient(c.wheel_stiffness_npm, static_pad_load_n(spec), n_w)
+    steel_k = 2.0 * c.tooth_stiffness_npm  # a pin or tooth sphere on the (far stiffer) ground
+    return {
+        "pad/ground": PairLaw(c.ground_stiffness_npm, n_g, alpha(c.ground_restitution), 1.0,
+                              c.ground_friction_decay_spm, True),
+        "pad/wheel": PairLaw(k_wheel, n_w, alpha(c.wheel_restitution), c.wheel_friction),
+        "horn/wheel": PairLaw(c.wheel_stiffness_npm, 1.0, alpha(c.wheel_restitution), c.horn_friction),
+        "pin/tooth": PairLaw(c.tooth_stiffness_npm, 1.0, alpha(c.tooth_restitution), 0.0),
+        "hull/ground": PairLaw(c.hull_stiffness_npm, 1.0, alpha(c.hull_restitution), c.hull_friction),
+        "bump stop": PairLaw(su.bump_stop_stiffness_npm, 1.0, alpha(su.bump_stop_restitution), 0.0),
+        "horn/ground": PairLaw(c.ground_stiffness_npm, n_g, alpha(c.ground_restitution), 1.0,
+                               c.ground_friction_decay_spm, True),
+        "pin/ground": PairLaw(steel_k, 1.0, alpha(c.tooth_restitution), 1.0, c.ground_friction_decay_spm, True),
+        "tooth/ground": PairLaw(steel_k, 1.0, alpha(c.tooth_restitution), c.wheel_friction),
+    }

@@ -12,10 +12,10 @@ import math
 import numpy as np
 
 from study.config.vehicle import VehicleSpec
+from study.terrain.mesh import flat_surface
 from study.vehicle.builder import build_vehicle
 from study.vehicle.drive import SpeedController
 from study.vehicle.exu import exu
-from study.vehicle.meshes import flat_ground_mesh
 from study.vehicle.probe import Probe
 
 
@@ -24,8 +24,7 @@ def free_decay(spec: VehicleSpec, mode: str, *, settle_s: float = 1.5, duration_
     """Run one free decay; ``mode`` 'bounce' (kick: hull vertical velocity [m/s], default 0.3)
     or 'pitch' (kick: pitch rate [rad/s], default 0.1). Returns frequency_hz, damping_ratio,
     time_s (K,), response (K,) [m or rad]."""
-    pts, tris = flat_ground_mesh(-10.0, 10.0, 5.0)
-    model = build_vehicle(spec, pts, tris, np.full(len(tris), 0.9), x_range_m=(-8.0, 8.0))
+    model = build_vehicle(spec, flat_surface(-10.0, 10.0, 5.0), x_range_m=(-8.0, 8.0))
     probe = Probe(model)
     ctrl = SpeedController(spec.drive, spec.sprocket_pitch_radius_m)
     rows = []

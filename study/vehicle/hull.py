@@ -11,5 +11,5 @@ def add_hull(asm: Assembly) -> Body:
     h = asm.spec.hull
     hull = asm.body(h.mass_kg, h.inertia_kgm2, asm.origin)
     for centre in geometry.hull_contact_spheres(h):
-        asm.sphere(hull, centre, h.contact_sphere_radius_m, asm.laws.hull_sphere_k, asm.laws.hull_sphere_d, HULL)
+        asm.sphere(hull, centre, h.contact_sphere_radius_m, HULL)
     return hull

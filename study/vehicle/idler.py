@@ -10,7 +10,7 @@ def add_idler(asm: Assembly, hull: Body, position) -> Body:
     (stiffness and preload from the vehicle file, damping from its damping ratio: study/vehicle/contact.py)."""
     idl = asm.spec.idler
     idler = asm.body(idl.mass_kg, disc_inertia(idl.mass_kg, idl.radius_m, dual_width(idl)), position)
-    k6, d6 = asm.bushing_values(along_y=(idl.tensioner_stiffness_npm, asm.laws.tensioner_d),
+    k6, d6 = asm.bushing_values(along_y=(idl.tensioner_stiffness_npm, asm.linear_laws.tensioner_d),
                                 about_z=(0.0, asm.spec.drive.bearing_damping_nmsprad))
     # along hull x (joint y): preloaded spring pushing the idler forward (offset sign: see test)
     asm.joint(hull, idler, idler.position, k6, d6,

@@ -75,7 +75,7 @@ class Probe:
 
     def wheel_loads(self) -> np.ndarray:
         """Vertical contact force on each road wheel (2, count), left first, front first [N] (upward positive)."""
-        f = self.m.contact.GetSystemODE2RhsContactForces(copy=False)
+        f = self.m.contact.system_forces()
         return np.array([[f[w.ode2 + 2] for w in side.wheels] for side in self.m.sides])
 
     def wheel_position(self, body: Body) -> np.ndarray:
@@ -89,7 +89,7 @@ class Probe:
         m = self.m
         pos, _, rot, _ = self.hull()
         loads = self.wheel_loads()
-        f = m.contact.GetSystemODE2RhsContactForces(copy=False)
+        f = m.contact.system_forces()
         weight = m.spec.total_mass_kg * GRAVITY_MPS2
         ground = sum(f[b.ode2 + 2] for b in m.bodies)
         angles = []

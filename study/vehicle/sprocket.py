@@ -29,11 +29,10 @@ def _teeth(asm: Assembly, sprocket: Body) -> None:
     rel = asm.geo.pins - asm.geo.sprocket
     on = np.abs(np.hypot(rel[:, 0], rel[:, 1]) - rp) < 1e-6
     a_pin = math.atan2(rel[on][0, 1], rel[on][0, 0])
-    k, d = asm.laws.tooth_sphere_k, asm.laws.tooth_sphere_d
     r_tip = sp.sprocket.tooth_tip_radius_ratio * sp.sprocket.tooth_radius_m
     for j in range(sp.sprocket.teeth):
         a = a_pin + (j + 0.5) * 2.0 * math.pi / sp.sprocket.teeth
         for y in (t.pin_lateral_m, -t.pin_lateral_m):
-            asm.sphere(sprocket, [rp * math.cos(a), y, rp * math.sin(a)], sp.sprocket.tooth_radius_m, k, d, TOOTH)
+            asm.sphere(sprocket, [rp * math.cos(a), y, rp * math.sin(a)], sp.sprocket.tooth_radius_m, TOOTH)
             rt = rp + sp.sprocket.tooth_tip_height_m
-            asm.sphere(sprocket, [rt * math.cos(a), y, rt * math.sin(a)], r_tip, k, d, TOOTH)
+            asm.sphere(sprocket, [rt * math.cos(a), y, rt * math.sin(a)], r_tip, TOOTH)

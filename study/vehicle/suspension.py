@@ -43,6 +43,5 @@ def _bump_stop(asm: Assembly, hull: Body, arm: Body, pivot: np.ndarray) -> None:
     p_arm = pivot + lever * u0
     p_stop = pivot + lever * np.array([-math.cos(beta), 0.0, -math.sin(beta)])
     tangent = np.array([-math.sin(beta), 0.0, math.cos(beta)])
-    kb, db = asm.laws.stop_sphere_k, asm.laws.stop_sphere_d
-    asm.sphere(arm, p_arm - arm.position, stop_r, kb, 0.0, STOP)
-    asm.sphere(hull, p_stop + 2.0 * stop_r * tangent - hull.position, stop_r, kb, db, STOP)
+    asm.sphere(arm, p_arm - arm.position, stop_r, STOP)
+    asm.sphere(hull, p_stop + 2.0 * stop_r * tangent - hull.position, stop_r, STOP, damped=True)

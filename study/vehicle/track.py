@@ -30,11 +30,11 @@ def add_track(asm: Assembly, yc: float) -> list[Body]:
 
 
 def _shoe_spheres(asm: Assembly, shoe: Body) -> None:
-    t, laws = asm.spec.track, asm.laws
+    t = asm.spec.track
     xs = t.pitch_m * ((np.arange(t.pads_per_lane) + 0.5) / t.pads_per_lane - 0.5)
     for y in (t.lane_lateral_m, -t.lane_lateral_m):
         for x in xs:
-            asm.sphere(shoe, [x, y, 0.0], t.pad_radius_m, laws.pad_sphere_k, 0.0, PAD)
+            asm.sphere(shoe, [x, y, 0.0], t.pad_radius_m, PAD)
         asm.sphere(shoe, [-0.5 * t.pitch_m, y / t.lane_lateral_m * t.pin_lateral_m, 0.0],
-                   t.pin_radius_m, laws.tooth_sphere_k, laws.tooth_sphere_d, PIN)
-    asm.sphere(shoe, [0.0, 0.0, t.horn_height_m], t.horn_radius_m, laws.pad_sphere_k, 0.0, HORN)
+                   t.pin_radius_m, PIN)
+    asm.sphere(shoe, [0.0, 0.0, t.horn_height_m], t.horn_radius_m, HORN)

@@ -24,12 +24,11 @@ def test_quick_runs_use_the_default_step_and_the_physical_inertia():
 @pytest.mark.parametrize("scale, warned", [(None, False), (4.0, True)])
 def test_building_the_quick_vehicle_prints_no_inertia_warning(capfd, scale, warned):
     from study.vehicle.builder import build_vehicle
-    from study.vehicle.meshes import flat_ground_mesh
+    from study.terrain.mesh import flat_surface
 
     scenario = load_run_scenario(str(QUICK_BASE))
-    pts, tris = flat_ground_mesh(-10.0, 30.0, 4.0)
     capfd.readouterr()
-    build_vehicle(scenario.vehicle, pts, tris, np.full(len(tris), 0.9), x_range_m=(-10.0, 30.0),
+    build_vehicle(scenario.vehicle, flat_surface(-10.0, 30.0, 4.0), x_range_m=(-10.0, 30.0),
                   arm_tilt_inertia_scale=scale or scenario.solver.arm_tilt_inertia_scale)
     captured = capfd.readouterr()
     assert ("triangle inequality" in captured.out + captured.err) is warned

@@ -8,7 +8,7 @@ from ruamel.yaml import YAML
 from study.config.vehicle import VehicleSpec
 from study.vehicle.builder import build_vehicle
 from study.vehicle.exu import exu
-from study.vehicle.meshes import flat_ground_mesh
+from study.terrain.mesh import flat_surface
 
 REFERENCE = Path(__file__).resolve().parents[2] / "scenarios" / "vehicles" / "reference.yaml"
 
@@ -16,8 +16,7 @@ REFERENCE = Path(__file__).resolve().parents[2] / "scenarios" / "vehicles" / "re
 @pytest.fixture(scope="module")
 def model():
     spec = VehicleSpec.model_validate(YAML(typ="safe").load(REFERENCE.read_text()))
-    pts, tris = flat_ground_mesh(-10.0, 30.0, 4.0)
-    return build_vehicle(spec, pts, tris, np.full(len(tris), 0.9), x_range_m=(-10.0, 30.0))
+    return build_vehicle(spec, flat_surface(-10.0, 30.0, 4.0), x_range_m=(-10.0, 30.0))
 
 
 def test_at_least_220_rigid_bodies(model):
@@ -59,16 +58,16 @@ def test_each_contact_family_is_left_out_whole_and_alone(model):
     2 lanes x pads_per_lane pads, 2 pin ends, 1 horn; per sprocket 2 rings x 2 spheres per tooth."""
     from study.vehicle.contact import ALL_FAMILIES
     spec = model.spec
-    pts, tris = flat_ground_mesh(-10.0, 30.0, 4.0)
+    ground = flat_surface(-10.0, 30.0, 4.0)
     shoes = 2 * spec.track.shoes
     expected = {"pads": shoes * 2 * spec.track.pads_per_lane, "horns": shoes, "pins and teeth": shoes * 2 + 2 * 4 * spec.sprocket.teeth}
     for family, spheres in expected.items():
-        built = build_vehicle(spec, pts, tris, np.full(len(tris), 0.9), x_range_m=(-10.0, 30.0),
+        built = build_vehicle(spec, ground, x_range_m=(-10.0, 30.0),
                               contact_families=ALL_FAMILIES - {family})
         assert model.counts["contact_spheres"] - built.counts["contact_spheres"] == spheres, family
         assert built.counts["dynamic_triangles"] == model.counts["dynamic_triangles"]
         assert built.counts["bodies"] == model.counts["bodies"]
-    no_rims = build_vehicle(spec, pts, tris, np.full(len(tris), 0.9), x_range_m=(-10.0, 30.0),
+    no_rims = build_vehicle(spec, ground, x_range_m=(-10.0, 30.0),
                             contact_families=ALL_FAMILIES - {"rims"})
     assert no_rims.counts["dynamic_triangles"] == 0
     assert no_rims.counts["contact_spheres"] == model.counts["contact_spheres"]

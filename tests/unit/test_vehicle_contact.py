@@ -10,7 +10,7 @@ from scipy.integrate import solve_ivp
 
 from study.config.solver import SolverSettings
 from study.config.vehicle import VehicleSpec
-from study.vehicle.contact import (contact_laws, damping_nspm, damping_ratio, hull_contacts_per_row, reduced_mass_kg,
+from study.vehicle.contact import (linear_laws, damping_nspm, damping_ratio, hull_contacts_per_row, reduced_mass_kg,
                                    restitution)
 
 REFERENCE = Path(__file__).resolve().parents[2] / "scenarios" / "vehicles" / "reference.yaml"
@@ -56,7 +56,7 @@ def test_reduced_mass():
 
 
 def test_every_pair_has_its_files_restitution_against_its_effective_mass(spec):
-    laws = contact_laws(spec)
+    laws = linear_laws(spec)
     c = spec.contact
     expected = {"pad/ground": c.ground_restitution, "pad/wheel": c.wheel_restitution,
                 "pin/tooth": c.tooth_restitution, "hull/ground": c.hull_restitution,
@@ -77,7 +77,7 @@ def test_every_pair_has_its_files_restitution_against_its_effective_mass(spec):
 
 
 def test_tensioner_damping_ratio_against_half_the_vehicle(spec):
-    laws = contact_laws(spec)
+    laws = linear_laws(spec)
     idl = spec.idler
     zeta = laws.tensioner_d / (2.0 * math.sqrt(idl.tensioner_stiffness_npm * 0.5 * spec.total_mass_kg))
     assert zeta == pytest.approx(idl.tensioner_damping_ratio, rel=1e-12)
@@ -87,7 +87,7 @@ def test_dampings_keep_the_explicit_step_stable_on_the_lightest_body(spec):
     """Velocity Verlet treats damping explicitly: h c / m must stay well below 2 for each element on the
     lightest body it acts on (pad on a shoe's share, pin on half a shoe, tensioner on the idler)."""
     h = SolverSettings().step_size_s
-    laws = contact_laws(spec)
+    laws = linear_laws(spec)
     t = spec.track
     pad_share = t.mass_kg / (2 * t.pads_per_lane)
     assert h * laws.ground_triangles_d / pad_share < 0.5

@@ -75,15 +75,27 @@ def test_solver_defaults():
     assert s.integrator == "velocity_verlet" and abs(s.step_size_s - 1 / 3000) < 1e-12 and s.threads == 1
 
 
-def test_the_papers_slip_law_constant_is_refused_rather_than_ignored():
-    """mu(v) = mu_s exp(-c v) cannot act in the GeneralContact (one Coulomb coefficient per pair): a
-    non-zero c would be silently ignored, so it is refused, naming the field."""
-    import pydantic
+def test_the_papers_slip_law_constant_is_refused_where_it_cannot_act(tmp_path):
+    """mu(v) = mu_s exp(-c v) acts in the compiled contact path; Exudyn's GeneralContact has one Coulomb
+    coefficient per pair, so a run on it with a non-zero c is refused, naming the field, rather than
+    silently ignoring it."""
     from ruamel.yaml import YAML
 
-    doc = YAML(typ="safe").load(REFERENCE.read_text())
+    from study.config.loader import load_run_scenario
+    from study.errors import InputError
+
+    yaml = YAML(typ="safe")
+    doc = yaml.load(REFERENCE.read_text())
     doc["contact"]["ground_friction_decay_spm"] = 0.5
-    with pytest.raises(pydantic.ValidationError, match="ground_friction_decay_spm"):
-        VehicleSpec.model_validate(doc)
-    doc["contact"]["ground_friction_decay_spm"] = 0.0
-    assert VehicleSpec.model_validate(doc).contact.ground_friction_decay_spm == 0.0
+    assert VehicleSpec.model_validate(doc).contact.ground_friction_decay_spm == 0.5
+    with open(tmp_path / "vehicle.yaml", "w") as fh:
+        yaml.dump(doc, fh)
+    for path, ok in (("vehicle", True), ("general", False)):
+        run = tmp_path / f"run_{path}.yaml"
+        run.write_text("kind: run\nvehicle: vehicle.yaml\nterrain: {type: flat, length_m: 60}\nspeed_kmh: 10\n"
+                       f"duration_s: 1\nsolver: {{contact: {path}}}\n")
+        if ok:
+            assert load_run_scenario(run).solver.contact == "vehicle"
+        else:
+            with pytest.raises(InputError, match="ground_friction_decay_spm"):
+                load_run_scenario(run)
