@@ -3,7 +3,8 @@
 Conventions: ``x_m`` hull CoM distance driven since the start of driving; ``speed_mps`` hull CoM
 velocity along the hull x axis; ``vehicle_speed_mps`` the whole vehicle's centre-of-mass velocity
 (every body's momentum over the total mass) along the hull x axis; seat and CoM accelerations are
-kinematic (gravity excluded), seats in the hull frame, ``hull_az_mps2`` world vertical; ``pitch_rad`` positive nose down, ``roll_rad``
+kinematic (gravity excluded), seats in the hull frame, ``hull_az_mps2`` world vertical; ``hull_vz_mps`` and
+``idler_vz_left_mps`` the world vertical velocities of the hull CoM and of the left idler's axle; ``pitch_rad`` positive nose down, ``roll_rad``
 positive right side down (ISO 8855); ``travel_wheel1_m`` height of the left front road-wheel axle in
 the hull frame minus its design static value (positive: wheel towards the hull); ``load_wheel*``
 vertical contact force the track exerts on the wheel (upward positive); ``sprocket_torque_*``
@@ -70,6 +71,8 @@ READERS = (
     (tuple(f"{seat}_{axis}_mps2" for seat in SEATS for axis in AXES),
      lambda s: [v for seat in s.probe.seat_accelerations(s.rot) for v in seat]),
     (("hull_az_mps2",), lambda s: [s.probe.hull_acceleration()[2]]),
+    (("hull_vz_mps",), lambda s: [s.vel[2]]),
+    (("idler_vz_left_mps",), lambda s: [s.probe.body_velocity(s.model.sides[0].idler)[2]]),
     (("pitch_rad",), lambda s: [s.pitch]),
     (("roll_rad",), lambda s: [s.roll]),
     (("travel_wheel1_m",), _travel),

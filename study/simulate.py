@@ -204,7 +204,8 @@ class _Settle:
             if self._reuse(r, store.load(key)):
                 r.say(f"settled state {key[:16]} reused (settling skipped)")
                 return self._report(r)
-        r.solve(0.0, sc.settle_s)
+        from study.vehicle.builder import settle_pretension
+        settle_pretension(r.model, r.solve, sc.settle_s)
         r.static = r.probe.static_state()
         if store is not None:
             c = r.ctrl
@@ -219,6 +220,7 @@ class _Settle:
 
         if state is None or not set_coordinates(r.model, state["q"]):
             return False
+        r.model.set_pretension(1.0)
         for name, value in state["controller"].items():
             setattr(r.ctrl, name, value)
         set_drive_torques(r.model, *r.ctrl.torques)  # the loads the last settling step left applied

@@ -62,11 +62,20 @@ idler:
   x_m: 2.782                     # [derived] nominal; after loop closure vehicle CoM -> idler axle = 2.68 m (static
                                  # trench method, paper; the front limits: the paper's 2.75 m trench fails at the front)
   z_m: -0.30                     # [paper] axle 0.74 m above ground (design CoM height 1.04 m)
-  tensioner_stiffness_npm: 2.0e7 # [derived] grease cylinder, k = K A / L: grease bulk modulus K ~ 1 GPa [assumed],
-                                 # 80 mm bore, 0.25 m grease column [assumed]; not a soft coil spring
-  tensioner_preload_n: 60000.0   # [assumed] ~60 kN for a 40 t vehicle (feasibility notes)
-  tensioner_damping_ratio: 0.3   # [assumed] grease flow damping, against half the vehicle's mass (contact.py);
-                                 # the relief valve of a real tensioner is not modelled (named in the report)
+  crank_length_m: 0.4            # [assumed] idler arm, pivot to axle
+  crank_angle_deg: 45.0          # [assumed] pivot behind and below the axle (0.46 m above ground): the track's
+                                 # pull and an upward load on the idler both stroke the tensioner
+  crank_mass_kg: 100.0           # [assumed] arm with its axle spindle
+  # Tensioner: a hydraulic cylinder of 100 mm bore (A = 7.85e-3 m^2) on a gas accumulator of 0.1 L charged to
+  # p = 3.1 MPa [assumed; tensioning cylinders run at 3-6 MPa, e.g. 6.2 MPa in US Army TM 5-3895-373-20],
+  # with a 9.5 mm orifice between them [assumed]:
+  tensioner_stiffness_npm: 2.68e6  # [derived] gas spring n p A^2 / V, n = 1.4 (adiabatic over a stroke of
+                                 # a fraction of a second): 5.4e6 N/m vertically at the axle through the 45 deg crank
+  tensioner_preload_n: 24400.0   # [derived] p A; holds a static track tension of 30 kN (study/vehicle/geometry.py),
+                                 # above the centrifugal tension m' v^2 of 11.4 kN at 30 km/h (165 kg/m of track)
+  tensioner_damping_nspm: 56400.0  # [derived] turbulent orifice, F = rho A^3 v^2 / (2 Cd^2 a^2) (oil 870 kg/m^3,
+                                 # Cd 0.61), as the secant at a stroke speed of 0.5 m/s; 0.34 of critical for the
+                                 # 5 t of hull an idler stops in a nose landing
 support_rollers:
   radius_m: 0.12                 # [assumed]
   mass_kg: 40.0                  # [assumed]

@@ -39,7 +39,7 @@ class SolverSettings(StrictModel):
         "(h omega_max 1.29), 1.5x faster, with y1-y4 1-2 % below their values at 1/6000 s and y5 7 % below "
         "(model 0.5.0, class C road, 30 km/h; model 0.4.0: 3-5 %, from the friction regularisation).")
     contact: Literal["vehicle", "general"] = Field(
-        "general",
+        "vehicle",
         description="Contact path: 'vehicle' (the vehicle's own compiled contact kernel: candidates from the "
         "topology, Hunt-Crossley laws that never pull, Hertz rims, slip-dependent ground friction; "
         "study/vehicle/vehicle_contact.py) or 'general' (Exudyn's GeneralContact: linear penalty laws, the "

@@ -153,18 +153,32 @@ class Sprocket(StrictModel):
 
 
 class Idler(DualWheel):
-    """Front idler on a preloaded, sliding tensioner (spring along the hull's x axis)."""
+    """The idler on a crank: an arm pivoted on the hull whose rotation a hydraulic tensioner resists.
+
+    The crank runs from its pivot to the idler axle at ``crank_angle_deg`` above the horizontal,
+    the pivot inboard along the hull's x (behind a front idler, ahead of a rear one) and below the
+    axle, so that the track's pull on the idler and an upward load on it (a nose landing) both
+    stroke the tensioner. The tensioner cylinder acts on the crank at the idler axle, normal to the
+    crank: its stiffness, preload and damping along the cylinder act about the pivot times the
+    crank length squared (study/vehicle/idler.py)."""
 
     x_m: float = Field(..., ge=-MAX_DIMENSION_M, le=MAX_DIMENSION_M,
                        description="Nominal axle x in the hull frame; the loop closure moves it forward/back [m].")
     z_m: float = Field(..., ge=-MAX_DIMENSION_M, le=MAX_DIMENSION_M, description="Axle height in the hull frame [m].")
-    tensioner_stiffness_npm: float = Field(..., gt=0, le=MAX_STIFFNESS,
-                                           description="Tensioner spring stiffness along x [N/m].")
-    tensioner_preload_n: float = Field(..., gt=0, le=MAX_FORCE,
-                                       description="Tensioner spring force at the assembled position [N].")
-    tensioner_damping_ratio: float = Field(
-        ..., gt=0, le=2, description="Damping ratio of the tensioner (grease cylinder) against half the vehicle's mass, "
-        "the mass it stops when an obstacle holds the track front [-] (study/vehicle/contact.py).")
+    crank_length_m: float = Field(..., gt=0, le=MAX_DIMENSION_M, description="Crank length, pivot to idler axle [m].")
+    crank_angle_deg: float = Field(
+        ..., gt=0, lt=90, description="Angle of the crank (pivot to idler axle) above the horizontal at the design "
+        "position; the pivot lies below the axle and inboard of it along x [deg].")
+    crank_mass_kg: float = Field(..., gt=0, le=MAX_PART_MASS_KG, description="Crank mass with its axle spindle [kg].")
+    tensioner_stiffness_npm: float = Field(
+        ..., gt=0, le=MAX_STIFFNESS, description="Stiffness of the tensioner along its cylinder [N/m] (a hydraulic "
+        "cylinder on a gas accumulator: n p A^2 / V).")
+    tensioner_preload_n: float = Field(
+        ..., gt=0, le=MAX_FORCE, description="Tensioner cylinder force at the design position [N] (charge pressure "
+        "times piston area); it sets the static track tension through the crank (study/vehicle/geometry.py).")
+    tensioner_damping_nspm: float = Field(
+        ..., ge=0, le=MAX_DAMPING, description="Damping of the tensioner along its cylinder [N s/m] (the orifice "
+        "between cylinder and accumulator, linearised).")
 
 
 class SupportRollers(DualWheel):
@@ -347,7 +361,7 @@ class VehicleSpec(StrictModel):
         """Mass of both sides' wheels, arms, sprockets, idlers, rollers and tracks [kg]."""
         rw, s = self.road_wheels, self.suspension
         side = (rw.count * (rw.mass_kg + s.arm_mass_kg) + self.sprocket.mass_kg + self.idler.mass_kg
-                + len(self.support_rollers.x_m) * self.support_rollers.mass_kg + self.track.shoes * self.track.mass_kg)
+                + self.idler.crank_mass_kg + len(self.support_rollers.x_m) * self.support_rollers.mass_kg + self.track.shoes * self.track.mass_kg)
         return 2.0 * side
 
     @property
@@ -357,6 +371,6 @@ class VehicleSpec(StrictModel):
 
     @property
     def body_count(self) -> int:
-        """Rigid bodies of the model: hull + per side sprocket, idler, wheels, arms, rollers, shoes."""
-        side = 2 + 2 * self.road_wheels.count + len(self.support_rollers.x_m) + self.track.shoes
+        """Rigid bodies of the model: hull + per side sprocket, idler and its crank, wheels, arms, rollers, shoes."""
+        side = 3 + 2 * self.road_wheels.count + len(self.support_rollers.x_m) + self.track.shoes
         return 1 + 2 * side

@@ -1,8 +1,9 @@
 """Build the 3-D multibody tracked vehicle in Exudyn from a :class:`VehicleSpec` and a ground mesh.
 
 Model (per side, left y > 0, right mirrored): rear drive sprocket (hub rim + two rings of tall
-teeth), front idler on a preloaded tensioner, ``count`` dual road wheels on trailing swing arms
-(torsion bar + rotary damper + bump stop), support rollers and a closed chain of rigid shoes. Each
+teeth), front idler on a crank held by a hydraulic tensioner, ``count`` dual road wheels on trailing
+swing arms (torsion bar + rotary damper + bump stop), support rollers and a closed chain of rigid
+shoes, its pins stretched to the static track tension while the vehicle settles. Each
 subsystem is built by its own module from its block of the vehicle file (:mod:`~study.vehicle.hull`,
 :mod:`~study.vehicle.sprocket`, :mod:`~study.vehicle.idler`, :mod:`~study.vehicle.suspension`,
 :mod:`~study.vehicle.rollers`, :mod:`~study.vehicle.track`) into one :class:`~study.vehicle.assembly.Assembly`;
@@ -13,7 +14,8 @@ bushing:
 - axle bearings (wheel/arm, roller/hull, sprocket/hull): stiff except about the axle (viscous);
 - arm pivots (arm/hull): the torsion bar k = pi d^4 G / (32 L) with its preload (offset = the
   installation angle) and the rotary damper about the pivot axis;
-- tensioner (idler/hull): stiff except along hull x, where a preloaded spring-damper acts.
+- idler crank (crank/hull, idler/crank): bearings; the tensioner cylinder (hull anchor to idler axle) a
+  preloaded spring-damper along its length.
 
 Contact: the subsystems declare their primitives (shoe pad spheres on the wheel rims and the ground,
 guide-horn spheres between the dual discs' inner faces, pin-end spheres on the sprocket tooth spheres,
@@ -39,14 +41,15 @@ from study.vehicle.idler import add_idler
 from study.vehicle.rollers import add_roller
 from study.vehicle.sprocket import add_sprocket
 from study.vehicle.suspension import add_station
-from study.vehicle.track import add_track
+from study.vehicle.track import add_track, pin_offsets
 
 __all__ = ["GRAVITY_MPS2", "Body", "Side", "VehicleModel", "build_vehicle"]
 
 
 @dataclass
 class Side:
-    """One side's bodies and drive loads; ``y_m`` the track centreline in the hull frame [m]."""
+    """One side's bodies and drive loads; ``y_m`` the track centreline in the hull frame [m]; ``pins``
+    the track pins' connectors (pin j joins shoe j - 1 and shoe j), ``tensioner`` the idler's cylinder."""
 
     y_m: float
     sprocket: Body
@@ -55,6 +58,8 @@ class Side:
     arms: list[Body]
     rollers: list[Body]
     shoes: list[Body]
+    pins: list[int]
+    tensioner: int
     sprocket_load: int
     hull_load: int
 
@@ -80,6 +85,38 @@ class VehicleModel:
     wheel_local_m: np.ndarray
     counts: dict = field(default_factory=dict)
     bodies: list[Body] = field(default_factory=list)
+    pretension_n: float = 0.0
+
+    def set_pretension(self, fraction: float) -> None:
+        """Stretch every track pin to ``fraction`` of the static track tension :attr:`pretension_n` [N]
+        at the assembled state (0 after the build; settling raises it to 1)."""
+        offsets = pin_offsets(self.spec, self.geo, fraction * self.pretension_n)
+        for side in self.sides:
+            for j, pin in enumerate(side.pins):
+                self.mbs.SetObjectParameter(pin, "offset", offsets[(j + 1) % len(offsets)].tolist())
+
+
+#: settling stretches the track pins to their static tension in this many equal steps ...
+PRETENSION_STEPS = 10
+#: ... over this time (or the whole settling time when shorter) [s]
+PRETENSION_RAMP_S = 0.2
+
+
+def settle_pretension(model: VehicleModel, solve, settle_s: float) -> None:
+    """Settle ``model`` for ``settle_s`` [s] with ``solve(t0, t1)`` (which integrates from the initial
+    configuration), raising the track's pretension from 0 to 1 in :data:`PRETENSION_STEPS` steps over
+    the first :data:`PRETENSION_RAMP_S`; the state after each part becomes the next part's start."""
+    from study.vehicle.probe import start_from_current
+
+    ramp = min(PRETENSION_RAMP_S, settle_s)
+    times = [ramp * (k + 1) / PRETENSION_STEPS for k in range(PRETENSION_STEPS)] + [settle_s]
+    t0 = 0.0
+    for k, t1 in enumerate(times):
+        model.set_pretension(min(1.0, (k + 1) / PRETENSION_STEPS))
+        if t1 > t0:
+            solve(t0, t1)
+            start_from_current(model)
+        t0 = max(t0, t1)
 
 
 def _side(asm: Assembly, hull: Body, sign: float) -> Side:
@@ -89,20 +126,20 @@ def _side(asm: Assembly, hull: Body, sign: float) -> Side:
     yc = sign * 0.5 * asm.spec.track.gauge_m
     world = lambda x, z, y=0.0: asm.origin + np.array([x, yc + y, z])  # noqa: E731
     sprocket = add_sprocket(asm, hull, world(*geo.sprocket))
-    idler = add_idler(asm, hull, world(geo.idler_x, asm.spec.idler.z_m))
+    idler, tensioner = add_idler(asm, hull, world(geo.idler_x, asm.spec.idler.z_m))
     stations = [add_station(asm, hull, i, world, sign) for i in range(len(geo.wheels))]
     rollers = [add_roller(asm, hull, world(xr, zr)) for xr, zr in geo.rollers]
-    shoes = add_track(asm, yc)
+    shoes, pins = add_track(asm, yc)
     zero = [0.0, 0.0, 0.0]
     lsp = asm.mbs.AddLoad(items.LoadTorqueVector(markerNumber=sprocket.marker, loadVector=zero, bodyFixed=True))
     lhu = asm.mbs.AddLoad(items.LoadTorqueVector(markerNumber=hull.marker, loadVector=zero, bodyFixed=True))
-    return Side(yc, sprocket, idler, [w for w, _ in stations], [a for _, a in stations], rollers, shoes, lsp, lhu)
+    return Side(yc, sprocket, idler, [w for w, _ in stations], [a for _, a in stations], rollers, shoes, pins, tensioner, lsp, lhu)
 
 
 def build_vehicle(spec: VehicleSpec, ground, *, start_height_m: float = 0.0,
                   friction_regularisation_mps: float = 0.1, cell_size_m: float = 0.5,
                   x_range_m: tuple[float, float] = (-10.0, 60.0), arm_tilt_inertia_scale: float = 1.0,
-                  contact_families: frozenset = ALL_FAMILIES, contact_path: str = "general") -> VehicleModel:
+                  contact_families: frozenset = ALL_FAMILIES, contact_path: str = "vehicle") -> VehicleModel:
     """Build and assemble the vehicle standing at x = 0 on ground of height ``start_height_m``.
 
     ``ground`` the ground surface (:class:`study.terrain.mesh.SurfaceGrid`, cropped to the run's reach);
@@ -141,4 +178,4 @@ def build_vehicle(spec: VehicleSpec, ground, *, start_height_m: float = 0.0,
               "dynamic_triangles": dynamic, "rims": len(asm.rim_list),
               "shoes_per_track": spec.track.shoes}
     return VehicleModel(asm.SC, asm.mbs, contact, spec, asm.geo, hull, sides, asm.origin.copy(), wheel_local, counts,
-                        asm.bodies)
+                        asm.bodies, geometry.static_track_tension_n(spec, asm.geo))

@@ -1,29 +1,60 @@
-"""Contact laws of the vehicle model: every pair's stiffness and damping, damping from physical properties.
+"""Contact laws of the vehicle model: every pair's stiffness, exponent, dissipation and friction, each
+from a physical property in the vehicle file.
 
-Exudyn's ``GeneralContact`` applies a linear penalty law per contact point, F = k d + c d' (d the
-penetration), with the stiffness of the two partners in series and their damping in parallel
-(summed; Exudyn docs, ``GeneralContact.AddSphereWithMarker``). A linear spring-damper of stiffness k
-acting on a mass m with damping c = 2 zeta sqrt(k m) returns a fraction
+**The compiled path** (solver ``contact: vehicle``, the default; :func:`pair_laws`, applied by
+:mod:`study.vehicle.contact_kernel`). Every pair's normal force is Hunt and Crossley's (1975, Trans.
+ASME J. Appl. Mech. 42, 440-445), as the paper's Hertz-type contact with damping,
+
+    F = k d^n (1 + alpha d'),   clipped at zero,
+
+d the penetration and d' its rate. Its damping grows with the penetration, so the force starts at
+zero when a contact closes and ends at zero when it opens: it never pulls. And its dissipation does
+not depend on the mass behind the contact: m v dv/dd = -k d^n (1 + alpha v) separates and its right
+side integrates to zero over an impact, so the coefficient of restitution e of an impact at speed v
+solves beta - ln(1 + beta) = -beta e - ln(1 - beta e), beta = alpha v, whatever the mass, stiffness
+and exponent (:func:`hunt_crossley_restitution`). That is the point of it here: a linear
+spring-damper's restitution holds only for the mass its damping was derived against, and a pad's
+damping derived against the pad's 5 kg left the 5 t a pad stops in a nose landing at 1 % of
+critical (model 0.5.0: the front idler landed at a restitution of 0.87). With Hunt-Crossley, each
+pair's alpha follows from its materials' restitution e at an impact speed v_ref
+(``contact.restitution_impact_speed_mps``, 1 m/s: the hull-scale landings of the obstacle runs are
+1-2.5 m/s), :func:`hunt_crossley_alpha`, and a pad's slap and a hull landing on the same pads both
+return e of their impact speed (e falls as the impact gets faster, as rubber's does). The
+vehicle-scale dissipation of a landing is then where a vehicle has it: the road-wheel dampers, the
+idler's crank on its hydraulic tensioner (:mod:`study.vehicle.idler`), the track's pin bushings.
+
+- pad/wheel (road wheels, idler, rollers, sprocket hub): n = ``wheel_contact_exponent`` (1.5, Hertz's
+  point contact of the pad sphere on the rubber tyre; Johnson 1985, Contact Mechanics, 4.2), k such
+  that the tangent stiffness at a pad's static share of a wheel's load (:func:`static_pad_load_n`) is
+  ``wheel_stiffness_npm`` (:func:`hertz_coefficient`), e ``wheel_restitution``, Coulomb
+  ``wheel_friction``; the rims are exact cylinders (the reference path's 48 facets are not);
+- horn/wheel: linear, ``wheel_stiffness_npm``, e and friction of the rubber on the discs' faces;
+- pad/ground: n = ``ground_contact_exponent`` (1: the paper's linear track/pavement law),
+  ``ground_stiffness_npm``, e ``ground_restitution``, friction the ground's own coefficient with the
+  paper's slip dependence mu(v) = mu_s exp(-c v), c = ``ground_friction_decay_spm``;
+- pin/tooth: linear, ``tooth_stiffness_npm``, e ``tooth_restitution``, no friction;
+- hull/ground: linear, ``hull_stiffness_npm``, e ``hull_restitution``, Coulomb ``hull_friction``;
+- bump stop: linear, ``bump_stop_stiffness_npm``, e ``bump_stop_restitution``;
+- pins, teeth and horns on the ground (rare: an obstacle's edge): the pin or tooth sphere's own
+  stiffness (2 ``tooth_stiffness_npm``) and restitution, the horn the pad's ground law.
+Friction is regularised below ``solver.friction_regularisation_mps`` (F = mu N v / v_reg there).
+
+**The reference path** (``contact: general``, Exudyn's ``GeneralContact``; :func:`linear_laws`,
+applied by :mod:`study.vehicle.general_contact`) is model 0.5.0's: a linear penalty law per contact
+point, F = k d + c d', with the stiffness of the two partners in series and their damping in
+parallel, unclipped (the damper pulls while a contact opens: wheel loads went to -7 kN). A linear
+spring-damper of stiffness k acting on a mass m with damping c = 2 zeta sqrt(k m) returns
 
     e = exp(-zeta pi / sqrt(1 - zeta^2))   <=>   zeta = -ln e / sqrt(pi^2 + ln^2 e)
 
-of the impact speed (coefficient of restitution, contact ending when the penetration returns to 0).
-So each pair's damping is computed from a coefficient of restitution of its materials (vehicle file,
-each value with its source) and the *effective mass* the contact acts on, m = m1 m2 / (m1 + m2),
-where a body's share is its mass divided by the contact points that carry it together (see
-:func:`contact_laws`): n contacts in parallel, each with the damping of its share M / n, give the
-whole mass M the same damping ratio (zeta_M = sqrt(n) c / (2 sqrt(k M)) = zeta).
-
-The tensioner (a grease cylinder: stiff, damped by the grease's flow) gets a damping ratio against
-the half of the vehicle it stops when the track front is held by an obstacle.
-
-Pairs and who carries the damping (the parallel sum puts it on one partner):
-
-- pad/ground: the ground triangles (pad spheres 0);
-- pad/wheel rim, horn/rim: the rim triangles;
-- pin/tooth: half on each sphere;
-- hull/ground: the hull spheres carry theirs less the ground triangles' value;
-- bump stop: the hull-side stop sphere.
+of the impact speed, so each pair's damping there follows from its restitution and the *effective
+mass* it acts on, m = m1 m2 / (m1 + m2), a body's share being its mass over the contact points that
+carry it together (:func:`linear_laws`): n contacts in parallel, each damped for its share M / n,
+damp M at the same ratio (zeta_M = sqrt(n) c / (2 sqrt(k M)) = zeta). Who carries the damping (the
+parallel sum puts it on one partner): pad/ground the ground triangles; pad/rim and horn/rim the rim
+triangles; pin/tooth half on each sphere; hull/ground the hull spheres less the ground triangles'
+value; bump stop the hull-side stop sphere. GeneralContact has one Coulomb coefficient per material
+pair: a vehicle file with a slip-dependent ground friction is refused on it.
 """
 from __future__ import annotations
 
@@ -100,7 +131,6 @@ class LinearLaws:
     hull_sphere_d: float
     stop_sphere_k: float
     stop_sphere_d: float
-    tensioner_d: float
     effective_mass_kg: dict
 
     def table(self) -> list[dict]:
@@ -155,8 +185,7 @@ def linear_laws(spec: VehicleSpec) -> LinearLaws:
     - pin/tooth: half a shoe (two pin ends) against the sprocket;
     - hull/ground: the vehicle's mass over the spheres of one row across the hull (a nose or belly
       strike loads a row);
-    - bump stop: the road wheel and arm reduced to the stop's lever, on the hull;
-    - tensioner: half the vehicle's mass (the track front held by an obstacle, one tensioner a side).
+    - bump stop: the road wheel and arm reduced to the stop's lever, on the hull.
     """
     c, t, su, rw = spec.contact, spec.track, spec.suspension, spec.road_wheels
     k_ground_trig = GROUND_TRIANGLE_STIFFNESS_FACTOR * c.ground_stiffness_npm
@@ -170,10 +199,9 @@ def linear_laws(spec: VehicleSpec) -> LinearLaws:
     lever = su.bump_stop_lever_m
     arm_pivot_inertia = crank_inertia(su.arm_mass_kg, su.arm_length_m, 0.0)[1] + 0.25 * su.arm_mass_kg * su.arm_length_m ** 2
     m_stop = (rw.mass_kg * su.arm_length_m ** 2 + arm_pivot_inertia) / lever ** 2
-    m_tensioner = 0.5 * spec.total_mass_kg
     masses = {"pad/ground": reduced_mass_kg(m_pad), "pad/wheel": reduced_mass_kg(m_pad, m_wheel_per_pad),
               "pin/tooth": reduced_mass_kg(m_pin), "hull/ground": reduced_mass_kg(m_hull),
-              "bump stop": reduced_mass_kg(m_stop), "tensioner": m_tensioner}
+              "bump stop": reduced_mass_kg(m_stop)}
     d_ground = damping_nspm(c.ground_stiffness_npm, masses["pad/ground"], damping_ratio(c.ground_restitution))
     d_rim = damping_nspm(c.wheel_stiffness_npm, masses["pad/wheel"], damping_ratio(c.wheel_restitution))
     k_tooth = 2.0 * c.tooth_stiffness_npm  # each of the pin and tooth spheres: the pair is tooth_stiffness_npm
@@ -182,13 +210,11 @@ def linear_laws(spec: VehicleSpec) -> LinearLaws:
     d_hull = damping_nspm(c.hull_stiffness_npm, masses["hull/ground"], damping_ratio(c.hull_restitution))
     k_stop = 2.0 * su.bump_stop_stiffness_npm
     d_stop = damping_nspm(su.bump_stop_stiffness_npm, masses["bump stop"], damping_ratio(su.bump_stop_restitution))
-    idl = spec.idler
-    d_tensioner = damping_nspm(idl.tensioner_stiffness_npm, m_tensioner, idl.tensioner_damping_ratio)
     return LinearLaws(
         ground_triangles_k=k_ground_trig, ground_triangles_d=d_ground, pad_sphere_k=k_pad,
         rim_triangles_k=k_rim, rim_triangles_d=d_rim, tooth_sphere_k=k_tooth, tooth_sphere_d=0.5 * d_tooth,
         hull_sphere_k=k_hull, hull_sphere_d=max(d_hull - d_ground, 0.0), stop_sphere_k=k_stop, stop_sphere_d=d_stop,
-        tensioner_d=d_tensioner, effective_mass_kg=masses)
+        effective_mass_kg=masses)
 
 
 # -- the compiled path's laws: Hunt-Crossley normal force, regularised Coulomb friction ---------------------

@@ -201,3 +201,60 @@ def hull_contact_spheres(hull: Hull) -> np.ndarray:
     count = max(2, int(round(np.linalg.norm(end - start) / glacis_spacing)) + 1)
     section = [(x, hull.belly_z_m + r) for x in xs] + [tuple(p) for p in np.linspace(start, end, count)[1:]]
     return np.array([[x, y, z] for x, z in section for y in ys])
+
+
+@dataclass(frozen=True)
+class Crank:
+    """The idler's crank in the hull's x-z plane [m]: ``pivot`` (2,), the unit vector ``along`` (2,)
+    from the pivot to the idler axle, ``length_m``; ``tension_torque_nm_per_n`` the moment of the
+    track's pull on the idler about the pivot per newton of track tension [N m/N], about the hull y
+    axis (the tensioner's preload moment has the opposite sign)."""
+
+    pivot: np.ndarray
+    along: np.ndarray
+    length_m: float
+    tension_torque_nm_per_n: float
+
+
+def idler_pull_per_tension(spec: VehicleSpec, geo: SideGeometry) -> np.ndarray:
+    """The track's force on the idler per newton of tension in both runs leaving it (2,) [-]: the chain
+    pulls the wrapped pins toward the pin before the wrap and the pin after it."""
+    t = spec.track
+    r_wrap = wrap_radius(spec.idler.radius_m, t.pad_radius_m, t.pitch_m)
+    centre = np.array([geo.idler_x, spec.idler.z_m])
+    n = len(geo.pins)
+    on = np.abs(np.linalg.norm(geo.pins - centre, axis=1) - r_wrap) < 1e-6
+    if not on.any() or on.all():
+        raise ValueError("the track does not wrap the idler")
+    starts = [i for i in range(n) if on[i] and not on[i - 1]]
+    ends = [i for i in range(n) if on[i] and not on[(i + 1) % n]]
+    if len(starts) != 1 or len(ends) != 1:
+        raise ValueError("the track wraps the idler in more than one run")
+    first, last = starts[0], ends[0]
+    arrive = (geo.pins[first] - geo.pins[first - 1]) / t.pitch_m
+    leave = (geo.pins[(last + 1) % n] - geo.pins[last]) / t.pitch_m
+    return leave - arrive
+
+
+def idler_crank(spec: VehicleSpec, geo: SideGeometry) -> Crank:
+    """The idler's crank at the design position (see :class:`study.config.vehicle.Idler`)."""
+    idl = spec.idler
+    a = math.radians(idl.crank_angle_deg)
+    inboard = -1.0 if geo.idler_x > geo.sprocket[0] else 1.0   # toward the sprocket along x
+    along = np.array([-inboard * math.cos(a), math.sin(a)])
+    axle = np.array([geo.idler_x, idl.z_m])
+    pivot = axle - idl.crank_length_m * along
+    r = axle - pivot
+    pull = idler_pull_per_tension(spec, geo)
+    return Crank(pivot, along, idl.crank_length_m, float(r[1] * pull[0] - r[0] * pull[1]))
+
+
+def static_track_tension_n(spec: VehicleSpec, geo: SideGeometry) -> float:
+    """The track tension the tensioner's preload holds at the design position [N]: the cylinder acts at
+    the idler axle normal to the crank, so its moment about the pivot is preload x crank length, and
+    the track's moment per newton of tension is :attr:`Crank.tension_torque_nm_per_n`."""
+    crank = idler_crank(spec, geo)
+    if not crank.tension_torque_nm_per_n * (-math.copysign(1.0, crank.along[0])) > 0.0:
+        raise ValueError("the track's pull does not stroke the idler crank against its tensioner: "
+                         "check idler.crank_angle_deg")
+    return spec.idler.tensioner_preload_n * crank.length_m / abs(crank.tension_torque_nm_per_n)

@@ -78,14 +78,35 @@ class Probe:
         f = self.m.contact.system_forces()
         return np.array([[f[w.ode2 + 2] for w in side.wheels] for side in self.m.sides])
 
+    def body_velocity(self, body: Body) -> np.ndarray:
+        """World velocity of a body's node [m/s]."""
+        return np.asarray(self.mbs.GetNodeOutput(body.node, OVT.Velocity))
+
     def wheel_position(self, body: Body) -> np.ndarray:
         """World position of a body's node [m]."""
         return np.asarray(self.mbs.GetNodeOutput(body.node, OVT.Position))
 
+    def track_tensions(self) -> np.ndarray:
+        """Tension of every track pin along the chain (2, N) [N] (pin j joins shoes j - 1 and j; its
+        joint frame is the hull's at the build, so the chord (dx, dz) of shoe j - 1 is (dz, dx, 0) there)."""
+        pins = self.m.geo.pins
+        chord = (pins - np.roll(pins, 1, axis=0)) / self.m.spec.track.pitch_m
+        out = []
+        for side in self.m.sides:
+            f = np.array([self.mbs.GetObjectOutput(c, OVT.ForceLocal) for c in side.pins])   # pin j+1 at row j
+            ch = np.roll(chord, -1, axis=0)
+            out.append(f[:, 0] * ch[:, 1] + f[:, 1] * ch[:, 0])
+        return np.array(out)
+
+    def tensioner_forces(self) -> list[float]:
+        """Compressive force of each side's tensioner cylinder [N]."""
+        return [-float(self.mbs.GetObjectOutput(s.tensioner, OVT.ForceLocal)) for s in self.m.sides]
+
     def static_state(self) -> dict:
         """Equilibrium figures (JSON-able): road-wheel loads [N] (left, right; front first), their sum
         and the total ground reaction over the vehicle weight [-], arm angles below horizontal [deg],
-        hull CoM height [m] and pitch [rad]."""
+        hull CoM height [m] and pitch [rad], each side's median track tension and tensioner cylinder
+        force [N]."""
         m = self.m
         pos, _, rot, _ = self.hull()
         loads = self.wheel_loads()
@@ -101,7 +122,9 @@ class Probe:
             angles.append(row)
         return {"wheel_loads_n": loads.tolist(), "wheel_load_sum_over_weight": float(loads.sum() / weight),
                 "ground_reaction_over_weight": float(ground / weight), "arm_angles_deg": angles,
-                "hull_height_m": float(pos[2]), "pitch_rad": self.angles(rot)[1], "weight_n": weight}
+                "hull_height_m": float(pos[2]), "pitch_rad": self.angles(rot)[1], "weight_n": weight,
+                "track_tension_n": np.median(self.track_tensions(), axis=1).tolist(),
+                "tensioner_force_n": self.tensioner_forces()}
 
     def shoe_positions(self) -> np.ndarray:
         """Shoe centres (2, N, 3), world [m]."""
@@ -112,8 +135,9 @@ class Probe:
 
 def impose_forward_speed(model: VehicleModel, speed_mps: float) -> None:
     """Set the current state as initial state with every body moving as in steady driving at
-    ``speed_mps`` along the hull's x: hull and axles translate, wheels roll, the track circulates
-    (each shoe moves towards its predecessor's place: relative speed ``speed_mps`` along the loop)."""
+    ``speed_mps`` along the hull's x: every body translates with the hull (hull, arms, the idler's
+    crank), wheels roll, the track circulates (each shoe moves towards its predecessor's place:
+    relative speed ``speed_mps`` along the loop)."""
     mbs, sp = model.mbs, model.spec
     q = np.asarray(mbs.systemData.GetODE2Coordinates())
     v = np.zeros_like(q)
@@ -126,7 +150,8 @@ def impose_forward_speed(model: VehicleModel, speed_mps: float) -> None:
         v[b.ode2:b.ode2 + 3] = vel
         v[b.ode2 + 3:b.ode2 + 6] = r.T @ omega_world
 
-    set_body(model.hull, vx, np.zeros(3))
+    for body in model.bodies:
+        set_body(body, vx, np.zeros(3))
     p = sp.track.pitch_m
     idler_wrap = geometry.wrap_radius(sp.idler.radius_m, sp.track.pad_radius_m, p)
     for side in model.sides:
@@ -134,8 +159,6 @@ def impose_forward_speed(model: VehicleModel, speed_mps: float) -> None:
         set_body(side.idler, vx, y_h * speed_mps / idler_wrap)
         for w in side.wheels:
             set_body(w, vx, y_h * speed_mps / sp.road_wheels.radius_m)
-        for a in side.arms:
-            set_body(a, vx, np.zeros(3))
         for r in side.rollers:
             set_body(r, vx, y_h * speed_mps / sp.support_rollers.radius_m)
         pos = np.array([mbs.GetNodeOutput(s.node, OVT.Position) for s in side.shoes])
@@ -157,6 +180,14 @@ def set_drive_torques(model: VehicleModel, left_nm: float, right_nm: float) -> N
     for side, tq in zip(model.sides, (left_nm, right_nm)):
         mbs.SetLoadParameter(side.sprocket_load, "loadVector", [0.0, tq, 0.0])
         mbs.SetLoadParameter(side.hull_load, "loadVector", [0.0, -tq, 0.0])
+
+
+def start_from_current(model: VehicleModel) -> None:
+    """Make the current state the initial one (Exudyn's solver starts every call from the initial
+    configuration)."""
+    sd = model.mbs.systemData
+    sd.SetODE2Coordinates(sd.GetODE2Coordinates(), configuration=exu.ConfigurationType.Initial)
+    sd.SetODE2Coordinates_t(sd.GetODE2Coordinates_t(), configuration=exu.ConfigurationType.Initial)
 
 
 def set_coordinates(model: VehicleModel, q: np.ndarray) -> bool:

@@ -43,9 +43,16 @@ def test_both_tracks_are_closed_chains_of_rigid_shoes(model):
 
 
 def test_contact_elements(model):
+    """The compiled path (default) takes the rims as cylinders, the reference path as triangle meshes;
+    both the same spheres and ground. Per side: 6 road wheels, the idler, 3 rollers, the sprocket hub."""
     c = model.counts
-    assert c["contact_spheres"] > 1000
-    assert c["static_triangles"] > 0 and c["dynamic_triangles"] > 0
+    assert c["contact_spheres"] > 1000 and c["static_triangles"] > 0
+    assert c["rims"] == 2 * (model.spec.road_wheels.count + 1 + len(model.spec.support_rollers.x_m) + 1)
+    assert c["dynamic_triangles"] == 0
+    general = build_vehicle(model.spec, flat_surface(-10.0, 30.0, 4.0), x_range_m=(-10.0, 30.0), contact_path="general")
+    g = general.counts
+    assert g["contact_spheres"] == c["contact_spheres"] and g["static_triangles"] == c["static_triangles"]
+    assert g["dynamic_triangles"] > 0 and g["rims"] == c["rims"]
 
 
 def test_initial_state_is_finite(model):
@@ -65,11 +72,11 @@ def test_each_contact_family_is_left_out_whole_and_alone(model):
         built = build_vehicle(spec, ground, x_range_m=(-10.0, 30.0),
                               contact_families=ALL_FAMILIES - {family})
         assert model.counts["contact_spheres"] - built.counts["contact_spheres"] == spheres, family
-        assert built.counts["dynamic_triangles"] == model.counts["dynamic_triangles"]
+        assert built.counts["rims"] == model.counts["rims"]
         assert built.counts["bodies"] == model.counts["bodies"]
     no_rims = build_vehicle(spec, ground, x_range_m=(-10.0, 30.0),
                             contact_families=ALL_FAMILIES - {"rims"})
-    assert no_rims.counts["dynamic_triangles"] == 0
+    assert no_rims.counts["rims"] == 0
     assert no_rims.counts["contact_spheres"] == model.counts["contact_spheres"]
 
 

@@ -1,5 +1,6 @@
-"""Contact damping from restitution (study.vehicle.contact): the conversion against an integrated
-impact, every pair of the reference vehicle at its file's restitution, and the explicit step."""
+"""Contact laws (study.vehicle.contact): the reference path's damping from restitution against an
+integrated impact, every pair of the reference vehicle at its file's restitution, the compiled path's
+Hunt-Crossley and Hertz laws, and the explicit step."""
 import math
 from pathlib import Path
 
@@ -10,8 +11,9 @@ from scipy.integrate import solve_ivp
 
 from study.config.solver import SolverSettings
 from study.config.vehicle import VehicleSpec
-from study.vehicle.contact import (linear_laws, damping_nspm, damping_ratio, hull_contacts_per_row, reduced_mass_kg,
-                                   restitution)
+from study.vehicle.contact import (damping_nspm, damping_ratio, hertz_coefficient, hull_contacts_per_row,
+                                   hunt_crossley_restitution, linear_laws, pair_laws, reduced_mass_kg, restitution,
+                                   static_pad_load_n)
 
 REFERENCE = Path(__file__).resolve().parents[2] / "scenarios" / "vehicles" / "reference.yaml"
 
@@ -76,16 +78,9 @@ def test_every_pair_has_its_files_restitution_against_its_effective_mass(spec):
     assert zeta_vehicle == pytest.approx(damping_ratio(c.hull_restitution), rel=1e-9)
 
 
-def test_tensioner_damping_ratio_against_half_the_vehicle(spec):
-    laws = linear_laws(spec)
-    idl = spec.idler
-    zeta = laws.tensioner_d / (2.0 * math.sqrt(idl.tensioner_stiffness_npm * 0.5 * spec.total_mass_kg))
-    assert zeta == pytest.approx(idl.tensioner_damping_ratio, rel=1e-12)
-
-
 def test_dampings_keep_the_explicit_step_stable_on_the_lightest_body(spec):
     """Velocity Verlet treats damping explicitly: h c / m must stay well below 2 for each element on the
-    lightest body it acts on (pad on a shoe's share, pin on half a shoe, tensioner on the idler)."""
+    lightest body it acts on (pad on a shoe's share, pin on half a shoe, the tensioner on the idler)."""
     h = SolverSettings().step_size_s
     laws = linear_laws(spec)
     t = spec.track
@@ -93,5 +88,34 @@ def test_dampings_keep_the_explicit_step_stable_on_the_lightest_body(spec):
     assert h * laws.ground_triangles_d / pad_share < 0.5
     assert h * laws.rim_triangles_d / pad_share < 0.5
     assert h * 2 * laws.tooth_sphere_d / (0.5 * t.mass_kg) < 0.5
-    assert h * laws.tensioner_d / spec.idler.mass_kg < 0.5
-    assert np.all(np.array([laws.hull_sphere_d, laws.stop_sphere_d, laws.tensioner_d]) > 0)
+    assert h * spec.idler.tensioner_damping_nspm / spec.idler.mass_kg < 0.5
+    assert np.all(np.array([laws.hull_sphere_d, laws.stop_sphere_d]) > 0)
+
+
+def test_the_compiled_paths_laws_are_the_files_properties(spec):
+    """Each pair returns its file restitution at the stated impact speed; the Hertz rims have the file's
+    stiffness as their tangent at a pad's static share of a wheel load; friction as the file says."""
+    c, laws = spec.contact, pair_laws(spec)
+    v = c.restitution_impact_speed_mps
+    for name, e in (("pad/ground", c.ground_restitution), ("pad/wheel", c.wheel_restitution),
+                    ("horn/wheel", c.wheel_restitution), ("pin/tooth", c.tooth_restitution),
+                    ("hull/ground", c.hull_restitution), ("bump stop", spec.suspension.bump_stop_restitution)):
+        assert hunt_crossley_restitution(laws[name].alpha * v) == pytest.approx(e, abs=1e-9), name
+    rim = laws["pad/wheel"]
+    load = static_pad_load_n(spec)
+    assert load == pytest.approx(spec.total_mass_kg * 9.81 / 12 / 8)
+    depth = (load / rim.k) ** (1 / rim.exponent)
+    assert rim.exponent == 1.5 and rim.k * rim.exponent * depth ** (rim.exponent - 1) == pytest.approx(c.wheel_stiffness_npm)
+    assert hertz_coefficient(3e6, 4000.0, 1.0) == pytest.approx(3e6)
+    assert laws["pad/ground"].ground_mu and laws["pad/ground"].decay_spm == c.ground_friction_decay_spm
+    assert not laws["hull/ground"].ground_mu and laws["hull/ground"].mu == c.hull_friction
+
+
+def test_the_compiled_paths_damping_keeps_the_explicit_step_stable(spec):
+    """Hunt-Crossley damping is alpha times the load: at a pad's static share of a wheel load, and at ten
+    times it (a nose landing's peak), h c / m on the pad's share of a shoe stays below 1."""
+    h, laws, t = SolverSettings().step_size_s, pair_laws(spec), spec.track
+    pad_share = t.mass_kg / (2 * t.pads_per_lane)
+    for name in ("pad/wheel", "pad/ground"):
+        assert h * laws[name].alpha * static_pad_load_n(spec) / pad_share < 0.1, name
+        assert h * laws[name].alpha * 10 * static_pad_load_n(spec) / pad_share < 1.0, name
