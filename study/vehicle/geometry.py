@@ -249,12 +249,23 @@ def idler_crank(spec: VehicleSpec, geo: SideGeometry) -> Crank:
     return Crank(pivot, along, idl.crank_length_m, float(r[1] * pull[0] - r[0] * pull[1]))
 
 
-def static_track_tension_n(spec: VehicleSpec, geo: SideGeometry) -> float:
-    """The track tension the tensioner's preload holds at the design position [N]: the cylinder acts at
-    the idler axle normal to the crank, so its moment about the pivot is preload x crank length, and
-    the track's moment per newton of tension is :attr:`Crank.tension_torque_nm_per_n`."""
+def track_tension_held_n(spec: VehicleSpec, geo: SideGeometry, cylinder_force_n: float) -> float:
+    """The track tension [N] a tensioner cylinder force [N] holds in the crank's moment balance about its
+    pivot at the design position: the cylinder acts at the idler axle normal to the crank (moment
+    force x crank length), the idler's and the crank's weights hang outboard of the pivot (g m l cos a,
+    the crank's mass at half its length) and turn it the same way; the track's pull turns it back
+    (:attr:`Crank.tension_torque_nm_per_n` per newton)."""
     crank = idler_crank(spec, geo)
     if not crank.tension_torque_nm_per_n * (-math.copysign(1.0, crank.along[0])) > 0.0:
         raise ValueError("the track's pull does not stroke the idler crank against its tensioner: "
                          "check idler.crank_angle_deg")
-    return spec.idler.tensioner_preload_n * crank.length_m / abs(crank.tension_torque_nm_per_n)
+    idl = spec.idler
+    lever = crank.length_m * abs(crank.along[0])
+    weight = 9.81 * lever * (idl.mass_kg + 0.5 * idl.crank_mass_kg)
+    return (cylinder_force_n * crank.length_m + weight) / abs(crank.tension_torque_nm_per_n)
+
+
+def static_track_tension_n(spec: VehicleSpec, geo: SideGeometry) -> float:
+    """The static track tension [N] the tensioner's preload holds at the design position
+    (:func:`track_tension_held_n` of ``idler.tensioner_preload_n``)."""
+    return track_tension_held_n(spec, geo, spec.idler.tensioner_preload_n)

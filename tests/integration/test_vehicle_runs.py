@@ -1,4 +1,4 @@
-"""Short real runs of the full 231-body model (about 25-40 wall s per simulated s on a shared
+"""Short real runs of the full 233-body model (about 25-40 wall s per simulated s on a shared
 2-core machine): static equilibrium, a short straight drive, and the failure path."""
 import subprocess
 import sys
@@ -26,15 +26,45 @@ def settled():
 
 
 def test_static_equilibrium(settled):
+    """Load sums at rest: the ground carries the weight; the track carries the tension its tensioner
+    holds (the cylinder's force through the crank, study/vehicle/geometry.py), and that tension, where
+    the track bends up from the ground to the idler and to the sprocket, presses the front and rear
+    wheels down on it: the wheels carry the weight less the bottom run's own weight plus that pull."""
+    from study.vehicle import geometry
+
     assert settled.outcome == "completed", settled.reason
     st = settled.summary["static"]
-    assert st["ground_reaction_over_weight"] == pytest.approx(1.0, abs=0.02)
-    # the wheels carry the weight except what the track puts on the ground itself: the bottom run's
-    # shoes (their weight, less the lift of the inclined runs' tension at its ends), at most the whole
-    # track; measured 0.977 (model 0.3.0) and 0.983 (0.2.0, sprocket and idler 0.17 m further forward)
     vehicle = scenario(speed_kmh=1.0, duration_s=0.01).vehicle
-    track_weight = 2 * vehicle.track.shoes * vehicle.track.mass_kg / vehicle.total_mass_kg
-    assert 0.0 < st["ground_reaction_over_weight"] - st["wheel_load_sum_over_weight"] < track_weight
+    geo = geometry.side_geometry(vehicle)
+    assert st["ground_reaction_over_weight"] == pytest.approx(1.0, abs=0.02)
+    # the moment balance of each crank: the measured tension is what the measured cylinder force holds
+    # in the design geometry; within 8 %: the front run leaves the idler less steeply once the wheels
+    # bear the hull (measured 5 %; the moment per newton of tension is 0.327 m in the design, 0.348 m
+    # with the run's slope of the settled state)
+    for tension, cylinder in zip(st["track_tension_n"], st["tensioner_force_n"]):
+        assert tension == pytest.approx(geometry.track_tension_held_n(vehicle, geo, cylinder), rel=0.08)
+        # and the crank stands near its design angle: the cylinder near its preload
+        assert cylinder == pytest.approx(vehicle.idler.tensioner_preload_n, rel=0.1)
+    # the wheels: weight - bottom run + the tension's pull down on the end wheels, along the free spans
+    # (front road wheel to idler, rear road wheel to sprocket; slopes of the design)
+    pins = geo.pins
+    bottom = pins[:, 1] < pins[:, 1].min() + 1e-6
+    rw, t = vehicle.road_wheels, vehicle.track
+
+    def on_circle(x, z, r):
+        return np.flatnonzero(np.abs(np.hypot(pins[:, 0] - x, pins[:, 1] - z) - r) < 1e-6)
+
+    wheel_r = rw.radius_m + t.pad_radius_m
+    idler = on_circle(geo.idler_x, vehicle.idler.z_m, geometry.wrap_radius(vehicle.idler.radius_m, t.pad_radius_m, t.pitch_m))
+    sprocket = on_circle(*geo.sprocket, vehicle.sprocket_pitch_radius_m)
+    first, last = on_circle(*geo.wheels[0], wheel_r), on_circle(*geo.wheels[-1], wheel_r)
+    # each span from the wheel's foremost (rearmost) pin to the lowest pin on the idler (sprocket)
+    spans = [pins[idler[np.argmin(pins[idler, 1])]] - pins[first[np.argmax(pins[first, 0])]],
+             pins[sprocket[np.argmin(pins[sprocket, 1])]] - pins[last[np.argmin(pins[last, 0])]]]
+    pull = sum(tension * sum(abs(d[1]) / np.hypot(*d) for d in spans) for tension in st["track_tension_n"])
+    bottom_weight = 2 * bottom.sum() * vehicle.track.mass_kg * 9.81
+    expected = (st["ground_reaction_over_weight"] * st["weight_n"] - bottom_weight + pull) / st["weight_n"]
+    assert st["wheel_load_sum_over_weight"] == pytest.approx(expected, abs=0.03)   # measured 1.063 against 1.081
     spec = vehicle.suspension
     bump = -np.degrees(np.arcsin(np.sin(np.radians(spec.static_arm_angle_deg)) - spec.design_travel_m / spec.arm_length_m))
     angles = np.asarray(st["arm_angles_deg"])
