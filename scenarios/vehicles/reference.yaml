@@ -118,9 +118,11 @@ drive:
   torque_filter_s: 0.02          # [assumed]
   bearing_damping_nmsprad: 20.0  # [assumed]
 contact:
-  wheel_stiffness_npm: 3.0e6     # [assumed] rubber tyre per pad contact; linear penalty (GeneralContact has no Hertz exponent)
+  wheel_stiffness_npm: 3.0e6     # [assumed] rubber tyre per pad contact: tangent stiffness at a pad's static load
+  wheel_contact_exponent: 1.5    # [derived] Hertz point contact of the pad sphere on the tyre (Johnson 1985, 4.2)
   wheel_restitution: 0.8         # [derived] filled rubber, loss factor eta ~ 0.15 [assumed]: zeta = eta / 2, e = 0.79
   ground_stiffness_npm: 2.0e7    # [assumed] above the wheel value (shared pad spheres)
+  ground_contact_exponent: 1.0   # [paper] linear track/pavement law
   ground_restitution: 0.8        # [derived] rubber pad on concrete, the same rubber loss factor as the tyre
   tooth_stiffness_npm: 5.0e6     # [assumed]
   tooth_restitution: 0.6         # [assumed] steel on steel at 1-5 m/s, lubricated and soiled: 0.5-0.8 (impact handbooks)
@@ -130,7 +132,11 @@ contact:
   wheel_friction: 0.3            # [assumed] keeps shoes centred (feasibility notes)
   horn_friction: 0.3             # [assumed]
   hull_friction: 0.5             # [assumed]
-  ground_friction_decay_spm: 0.0 # [paper] law mu(v) = mu_s exp(-c v) named; c lost; not applied (regularised Coulomb)
+  restitution_impact_speed_mps: 1.0  # [assumed] the restitutions above hold at this impact speed (Hunt-Crossley:
+                                 # whatever the mass stopped); hull-scale landings are 1-2.5 m/s
+  ground_friction_decay_spm: 0.02 # [paper] law mu(v) = mu_s exp(-c v); c [assumed]: rubber sliding on dry
+                                 # pavement keeps about 0.7 of its peak friction at 20 m/s (locked-wheel tyre
+                                 # data, Burckhardt's dry-asphalt curve; Kiencke and Nielsen 2005): exp(-20 c) = 0.67
 seats:
   driver_m: [2.3, 0.55, 0.05]    # [assumed] front left
   gunner_m: [0.1, -0.5, 0.5]     # [assumed] turret right
