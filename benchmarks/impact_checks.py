@@ -57,7 +57,7 @@ def run_case(case) -> dict:
                                          settle_s=1.0, terrain={"position_m": 7.0, "length_m": 40.0, **terrain}))
     r = simulate(sc)
     out = {"label": label, "outcome": r.outcome, "reason": r.reason, "wall_s": r.summary.get("wall_time_s")}
-    if r.timeseries:
+    if r.timeseries and r.outcome != "failed":   # a failed run's last samples may hold its divergence
         resp = compute_responses(r.timeseries, ResponseSettings(start_s=0.0))
         out.update(x_end_m=float(r.timeseries["x_m"][-1]), y5=resp["y5_shock_peak_mps2"],
                    hull_peak=resp["hull_com_peak_az_mps2"], wheel_kn=resp["wheel_load_peak_n"] / 1e3,
@@ -75,7 +75,10 @@ def main(argv=None) -> int:
 
     cases = [c for g in args.only.split(",") for c in CASES[g]]
     with ProcessPoolExecutor(args.jobs) as pool:
-        rows = list(pool.map(run_case, cases))
+        rows = []
+        for row in pool.map(run_case, cases):   # each case's line as it finishes (a long table survives a crash)
+            rows.append(row)
+            print(f"{row['label']}: {row['outcome']} {row['reason']}".rstrip(), file=sys.stderr, flush=True)
     lines = [f"Model {MODEL_VERSION}, {args.jobs} runs at a time", "",
              "| case | outcome | ends at x [m] | y5 driver [m/s^2] | hull CoM peak [m/s^2] | wheel load peak [kN] | wall s |",
              "|---|---|---|---|---|---|---|"]

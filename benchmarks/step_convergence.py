@@ -1,13 +1,15 @@
 """Step convergence of the ride indices: the uneven-road base run at several integration steps.
 
 Usage: python benchmarks/step_convergence.py [--steps 3000,6000] [--duration 8] [--jobs 2]
-       [--friction-zone V] [--append]
+       [--friction-zone V] [--arm-tilt-scale S] [--contact vehicle|general] [--append]
 
 The paper's class C base run (scenarios/paper/road_base.yaml: Gd(n0) 2.56e-4 m^3, isotropic, seed 1),
 30 km/h, ``--duration`` s driven, indices y1-y5 from 1 s on (as the road study evaluates them), with
 velocity Verlet at h = 1/N s for each N of ``--steps``, physical arm inertia. Prints y1-y5 per step
 and their change against the first (the default 1/3000 s) and the real-time factor of each run (runs
-``--jobs`` at a time: read the RTF with that in mind). ``--append`` records the table in RESULTS.md.
+``--jobs`` at a time: read the RTF with that in mind); a step too large for the explicit integrator
+shows as a failed run (divergence), so the same call finds the largest stable step.
+``--arm-tilt-scale`` and ``--contact`` set the solver's selective mass scaling and contact path. ``--append`` records the table in RESULTS.md.
 """
 from __future__ import annotations
 
@@ -27,15 +29,18 @@ BASE = Path(__file__).resolve().parents[1] / "scenarios" / "paper" / "road_base.
 KEYS = ("y1_driver_av_mps2", "y2_driver_awz_mps2", "y3_travel_rms_m", "y4_gunner_av_mps2", "y5_shock_peak_mps2")
 
 
-def run_at(rate_hz: int, duration_s: float, friction_zone_mps: float | None = None) -> dict:
+def run_at(rate_hz: int, duration_s: float, friction_zone_mps: float | None = None, arm_tilt_scale: float = 1.0,
+           contact: str | None = None) -> dict:
     """y1-y5 and the RTF of the base run at h = 1 / ``rate_hz`` s (``friction_zone_mps``: the friction
-    regularisation velocity [m/s], None: the scenario's)."""
+    regularisation velocity [m/s], None: the scenario's; ``contact``: the contact path, None: the default)."""
     from study.simulate import simulate
 
     base = load_run_scenario(BASE)
-    solver = {"step_size_s": 1.0 / rate_hz}
+    solver = {"step_size_s": 1.0 / rate_hz, "arm_tilt_inertia_scale": arm_tilt_scale}
     if friction_zone_mps is not None:
         solver["friction_regularisation_mps"] = friction_zone_mps
+    if contact is not None:
+        solver["contact"] = contact
     sc = base.model_copy(update={"duration_s": duration_s, "solver": base.solver.model_copy(update=solver)})
     r = simulate(sc)
     out = {"rate_hz": rate_hz, "outcome": r.outcome, "rtf": r.summary["real_time_factor"]}
@@ -51,15 +56,20 @@ def main(argv=None) -> int:
     ap.add_argument("--jobs", type=int, default=2, help="runs at a time")
     ap.add_argument("--friction-zone", type=float, default=None,
                     help="friction regularisation velocity [m/s] for every run (default: the scenario's)")
+    ap.add_argument("--arm-tilt-scale", type=float, default=1.0, help="the swing arms' selective mass scaling [-]")
+    ap.add_argument("--contact", choices=("vehicle", "general"), default=None, help="contact path (default: the scenario's)")
     ap.add_argument("--append", action="store_true", help="record the table in RESULTS.md")
     args = ap.parse_args(argv)
     rates = [int(s) for s in args.steps.split(",")]
+    n = len(rates)
     with ProcessPoolExecutor(args.jobs) as pool:
-        rows = list(pool.map(run_at, rates, [args.duration] * len(rates), [args.friction_zone] * len(rates)))
+        rows = list(pool.map(run_at, rates, [args.duration] * n, [args.friction_zone] * n, [args.arm_tilt_scale] * n,
+                             [args.contact] * n))
     ref = rows[0]
     lines = [f"Class C base run (road_base.yaml), 30 km/h, {args.duration:g} s driven, indices from 1 s, "
              f"{args.jobs} runs at a time"
-             + (f", friction regularisation {args.friction_zone:g} m/s" if args.friction_zone is not None else ""), "",
+             + (f", friction regularisation {args.friction_zone:g} m/s" if args.friction_zone is not None else "")
+             + f", arm tilt inertia x {args.arm_tilt_scale:g}, contact path {args.contact or 'default'}", "",
              "| h | outcome | RTF | y1 | y2 | y3 | y4 | y5 |", "|---|---|---|---|---|---|---|---|"]
     for row in rows:
         cells = []

@@ -349,5 +349,5 @@ def build_model(sc, contact_families=None):
                           cell_size_m=sol.contact_cell_size_m, x_range_m=x_range,
                           arm_tilt_inertia_scale=sol.arm_tilt_inertia_scale,
                           contact_families=ALL_FAMILIES if contact_families is None else frozenset(contact_families),
-                          contact_path=sol.contact)
+                          contact_path=sol.contact, step_size_s=sol.step_size_s)
     return terrain, (mesh.points, mesh.triangles, mesh.friction), model

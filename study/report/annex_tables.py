@@ -76,16 +76,23 @@ BUILT_IN_ASSUMPTIONS = (
      "the paper's 2.75 m trench fails at the front; the hull nose (assumed) decides the simulated trench "
      "and wall limits (model 0.3.0: 5 cm of glacis foot moved the trench limit from below 2.775 m to above "
      "2.95 m); model 0.4.0 at 6 km/h: trench [2.75, 2.78) m, wall [0.95, 1.00) m (benchmarks/RESULTS.md)"),
-    ("Contact damping from restitution", "each contact pair's damping c = 2 zeta sqrt(k m) with zeta = "
-     "-ln e / sqrt(pi² + ln² e) from a coefficient of restitution e of its materials and the effective mass m "
-     "it acts on (rubber pad and tyre 0.8 from the rubber's loss factor, steel pin/tooth 0.6, steel hull on "
-     "concrete 0.3 per row of hull spheres sharing the vehicle's mass, elastomer bump stop 0.5)", "assumed",
-     "GeneralContact's law is linear (no Hertz exponent, no Hunt-Crossley): its damping acts from the first "
-     "contact and may pull at separation; an impassable wall at 28.8 km/h returns 0.33 of the impact speed "
-     "(benchmarks/barrier.py)"),
-    ("Track tensioner", "a grease cylinder: k = K A / L = 2e7 N/m (grease bulk modulus about 1 GPa, 80 mm "
-     "bore, 0.25 m column), damping ratio 0.3 against half the vehicle's mass", "assumed",
-     "the relief valve of a real tensioner (which yields under a large impact) is not modelled"),
+    ("Contact laws", "every pair F = k d^n (1 + alpha d'), clipped at zero (Hunt-Crossley: no pull at "
+     "separation, and a coefficient of restitution e of an impact at speed v set by alpha v alone, whatever the "
+     "mass it stops); alpha from each pair's e at 1 m/s (rubber pad and tyre 0.8 from the rubber's loss factor, "
+     "steel pin/tooth 0.6, steel hull on concrete 0.3, elastomer bump stop 0.5); the rims Hertzian, n = 1.5, "
+     "their tangent stiffness 3e6 N/m at a pad's static load; the pads' ground friction mu_s exp(-c v) with "
+     "c = 0.02 s/m", "assumed",
+     "the paper names a Hertz-type law with damping and a slip-dependent friction; e, c and the stiffnesses "
+     "are assumed (vehicle file); a linear law damped against a pad's mass (model 0.5.0) returned hull-scale "
+     "landings nearly elastically (the front idler at 0.87 over a 2.0 m trench; now 0.11, "
+     "benchmarks/nose_landing.py)"),
+    ("Idler crank and tensioner", "the idler on a 0.4 m crank at 45 deg, held by a hydraulic cylinder on a gas "
+     "accumulator (100 mm bore, 0.1 L charged to 3.1 MPa: 2.7e6 N/m, 24.4 kN) with a 9.5 mm orifice (5.6e4 N s/m "
+     "as the secant at 0.5 m/s); static track tension 32.8 kN in the design, its pins stretched to it while "
+     "the vehicle settles", "assumed",
+     "an idler arm with a hydraulic tensioner as in high-speed tracked vehicles (Wang et al. 2020, J. Vib. "
+     "Control 26); the values are not the paper's vehicle's; the orifice is linearised and the relief valve "
+     "of a real tensioner is not modelled"),
     ("Obstacle run outcome", "completed only when the rear of the track is past the obstacle's last edge "
      "and the vehicle moves; bounced or rolled back 1 m, or not across at twice the nominal driving time "
      "plus the stuck time: not passed", "assumed",

@@ -139,7 +139,8 @@ def _side(asm: Assembly, hull: Body, sign: float) -> Side:
 def build_vehicle(spec: VehicleSpec, ground, *, start_height_m: float = 0.0,
                   friction_regularisation_mps: float = 0.1, cell_size_m: float = 0.5,
                   x_range_m: tuple[float, float] = (-10.0, 60.0), arm_tilt_inertia_scale: float = 1.0,
-                  contact_families: frozenset = ALL_FAMILIES, contact_path: str = "vehicle") -> VehicleModel:
+                  contact_families: frozenset = ALL_FAMILIES, contact_path: str = "vehicle",
+                  step_size_s: float = 1.0 / 3000.0) -> VehicleModel:
     """Build and assemble the vehicle standing at x = 0 on ground of height ``start_height_m``.
 
     ``ground`` the ground surface (:class:`study.terrain.mesh.SurfaceGrid`, cropped to the run's reach);
@@ -148,7 +149,8 @@ def build_vehicle(spec: VehicleSpec, ground, *, start_height_m: float = 0.0,
     ``arm_tilt_inertia_scale`` the selective mass scaling of the swing arms' bushing-only rotations
     (:class:`~study.config.solver.SolverSettings`; 1 = the physical inertia); ``contact_families`` the
     contact families built (all; fewer only to measure their cost); ``contact_path`` "vehicle" (the
-    compiled kernel) or "general" (Exudyn's GeneralContact).
+    compiled kernel) or "general" (Exudyn's GeneralContact); ``step_size_s`` the integration step, which
+    bounds the compiled path's damping [s].
     """
     asm = Assembly(spec, start_height_m, arm_tilt_inertia_scale, contact_families)
     hull = add_hull(asm)
@@ -164,7 +166,7 @@ def build_vehicle(spec: VehicleSpec, ground, *, start_height_m: float = 0.0,
         contact = GeneralContactForces(gc)
     elif contact_path == "vehicle":
         from study.vehicle.vehicle_contact import VehicleContact
-        contact = VehicleContact(asm, ground, friction_regularisation_mps)
+        contact = VehicleContact(asm, ground, friction_regularisation_mps, step_size_s)
         static, dynamic = len(mesh.triangles), 0
     else:
         raise ValueError(f"contact_path must be 'vehicle' or 'general', not {contact_path!r}")

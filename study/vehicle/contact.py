@@ -260,10 +260,18 @@ def hertz_coefficient(tangent_stiffness_npm: float, load_n: float, exponent: flo
     return load_n / depth ** exponent
 
 
+#: the explicit step holds a damper c on a mass m while h c / m stays below 2 (velocity Verlet, pure
+#: damping); the compiled path's damping coefficient of a pair stops growing at this h c / m of the
+#: lightest body share it acts on (numerical, named in the report's assumptions)
+DAMPING_STEP_LIMIT = 1.0
+
+
 @dataclass(frozen=True)
 class PairLaw:
-    """One pair's law in the compiled path: F = k d^n (1 + alpha d'), friction mu(v) = mu exp(-decay v)
-    (times the ground's own coefficient when ``ground_mu``). Units: k [N/m^n], alpha [s/m], decay [s/m]."""
+    """One pair's law in the compiled path: F = k d^n + min(alpha k d^n, c_max) d', clipped at zero;
+    friction mu(v) = mu exp(-decay v) (times the ground's own coefficient when ``ground_mu``). Units:
+    k [N/m^n], alpha [s/m], decay [s/m]; ``light_mass_kg`` the lightest body share the pair acts on
+    [kg], which sets c_max (:meth:`damping_cap_nspm`)."""
 
     k: float
     exponent: float
@@ -271,6 +279,12 @@ class PairLaw:
     mu: float
     decay_spm: float = 0.0
     ground_mu: bool = False
+    light_mass_kg: float = math.inf
+
+    def damping_cap_nspm(self, step_s: float) -> float:
+        """c_max = DAMPING_STEP_LIMIT m / h [N s/m]: Hunt-Crossley's damping alpha F grows with the load, and
+        a pad squeezed by a wall strike (100s of kN) would need more than the explicit step holds."""
+        return DAMPING_STEP_LIMIT * self.light_mass_kg / step_s
 
 
 def pair_laws(spec: VehicleSpec) -> dict[str, PairLaw]:
@@ -284,16 +298,21 @@ def pair_laws(spec: VehicleSpec) -> dict[str, PairLaw]:
     n_w, n_g = c.wheel_contact_exponent, c.ground_contact_exponent
     k_wheel = hertz_coefficient(c.wheel_stiffness_npm, static_pad_load_n(spec), n_w)
     steel_k = 2.0 * c.tooth_stiffness_npm  # a pin or tooth sphere on the (far stiffer) ground
+    m = linear_laws(spec).effective_mass_kg   # the lightest shares: a pad's, half a shoe, the stop's
+    pad, rim, pin = m["pad/ground"], m["pad/wheel"], m["pin/tooth"]
     return {
         "pad/ground": PairLaw(c.ground_stiffness_npm, n_g, alpha(c.ground_restitution), 1.0,
-                              c.ground_friction_decay_spm, True),
-        "pad/wheel": PairLaw(k_wheel, n_w, alpha(c.wheel_restitution), c.wheel_friction),
-        "horn/wheel": PairLaw(c.wheel_stiffness_npm, 1.0, alpha(c.wheel_restitution), c.horn_friction),
-        "pin/tooth": PairLaw(c.tooth_stiffness_npm, 1.0, alpha(c.tooth_restitution), 0.0),
-        "hull/ground": PairLaw(c.hull_stiffness_npm, 1.0, alpha(c.hull_restitution), c.hull_friction),
-        "bump stop": PairLaw(su.bump_stop_stiffness_npm, 1.0, alpha(su.bump_stop_restitution), 0.0),
+                              c.ground_friction_decay_spm, True, pad),
+        "pad/wheel": PairLaw(k_wheel, n_w, alpha(c.wheel_restitution), c.wheel_friction, light_mass_kg=rim),
+        "horn/wheel": PairLaw(c.wheel_stiffness_npm, 1.0, alpha(c.wheel_restitution), c.horn_friction,
+                              light_mass_kg=rim),
+        "pin/tooth": PairLaw(c.tooth_stiffness_npm, 1.0, alpha(c.tooth_restitution), 0.0, light_mass_kg=pin),
+        "hull/ground": PairLaw(c.hull_stiffness_npm, 1.0, alpha(c.hull_restitution), c.hull_friction,
+                               light_mass_kg=m["hull/ground"]),
+        "bump stop": PairLaw(su.bump_stop_stiffness_npm, 1.0, alpha(su.bump_stop_restitution), 0.0,
+                             light_mass_kg=m["bump stop"]),
         "horn/ground": PairLaw(c.ground_stiffness_npm, n_g, alpha(c.ground_restitution), 1.0,
-                               c.ground_friction_decay_spm, True),
-        "pin/ground": PairLaw(steel_k, 1.0, alpha(c.tooth_restitution), 1.0, c.ground_friction_decay_spm, True),
-        "tooth/ground": PairLaw(steel_k, 1.0, alpha(c.tooth_restitution), c.wheel_friction),
+                               c.ground_friction_decay_spm, True, pad),
+        "pin/ground": PairLaw(steel_k, 1.0, alpha(c.tooth_restitution), 1.0, c.ground_friction_decay_spm, True, pin),
+        "tooth/ground": PairLaw(steel_k, 1.0, alpha(c.tooth_restitution), c.wheel_friction, light_mass_kg=pin),
     }

@@ -23,7 +23,8 @@ Contact candidates come from the vehicle's topology, not from a search:
 - fixed pairs: the bump stops (arm sphere against hull sphere).
 
 The normal law of every pair (:func:`law_force`) is Hunt and Crossley's, F = k d^n (1 + alpha d'),
-with d the penetration and d' its rate, clipped at zero (a contact never pulls); the tangential
+with d the penetration and d' its rate, its damping coefficient alpha k d^n at most the explicit
+step's bound c_max, and clipped at zero (a contact never pulls); the tangential
 force is regularised Coulomb friction, mu(v) F / max(v, v_reg) along the slip, with the
 slip-dependent coefficient mu(v) = mu exp(-c v) (the paper's law; c = 0 is Coulomb). The values are
 :func:`study.vehicle.contact.pair_laws`'.
@@ -45,7 +46,7 @@ MAX_GROUND_CONTACTS = 4
 MERGE_COS = math.cos(math.radians(45.0))
 
 # law table columns (one row per law, :func:`study.vehicle.vehicle_contact.law_table`)
-K, EXPONENT, ALPHA, MU, DECAY = range(5)
+K, EXPONENT, ALPHA, MU, DECAY, CMAX = range(6)
 
 
 @njit(cache=True, inline="always")
@@ -134,28 +135,30 @@ def _apply(f, b, px, py, pz, fx, fy, fz, pos, rot):
 
 @njit(cache=True, inline="always")
 def _law_row(laws, law):
-    """The five values of law row ``law``."""
-    return laws[law, K], laws[law, EXPONENT], laws[law, ALPHA], laws[law, MU], laws[law, DECAY]
+    """The six values of law row ``law``."""
+    return laws[law, K], laws[law, EXPONENT], laws[law, ALPHA], laws[law, MU], laws[law, DECAY], laws[law, CMAX]
 
 
 # -- the law (scalars only) -------------------------------------------------------------------------------
 @njit(cache=True, inline="always")
-def normal_force(k, exponent, alpha, depth, rate):
-    """Hunt-Crossley normal force k d^n (1 + alpha d') [N], clipped at zero: ``depth`` d > 0 [m],
-    ``rate`` d' [m/s] (positive while penetrating), ``alpha`` [s/m]."""
+def normal_force(k, exponent, alpha, cmax, depth, rate):
+    """Hunt-Crossley normal force k d^n + c d' [N] with c = alpha k d^n, at most ``cmax`` [N s/m] (the
+    explicit step's bound), clipped at zero: ``depth`` d > 0 [m], ``rate`` d' [m/s] (positive while
+    penetrating), ``alpha`` [s/m]."""
     spring = k * depth if exponent == 1.0 else k * depth ** exponent
-    force = spring * (1.0 + alpha * rate)
+    damping = alpha * spring
+    force = spring + (damping if damping < cmax else cmax) * rate
     return force if force > 0.0 else 0.0
 
 
 @njit(cache=True, inline="always")
-def law_force(k, exponent, alpha, mu, decay, v_reg, depth, nx, ny, nz, vx, vy, vz):
+def law_force(k, exponent, alpha, mu, decay, cmax, v_reg, depth, nx, ny, nz, vx, vy, vz):
     """Contact force (fx, fy, fz) on the partner that n points to, and its normal part fn [N]: unit
     normal n, penetration ``depth`` [m], velocity v of that partner's point relative to the other's
-    [m/s]; Hunt-Crossley normal force, friction mu exp(-decay slip) fn against the slip, regularised
-    below ``v_reg`` [m/s]."""
+    [m/s]; Hunt-Crossley normal force (damping at most ``cmax``), friction mu exp(-decay slip) fn
+    against the slip, regularised below ``v_reg`` [m/s]."""
     vn = vx * nx + vy * ny + vz * nz
-    fn = normal_force(k, exponent, alpha, depth, -vn)
+    fn = normal_force(k, exponent, alpha, cmax, depth, -vn)
     fx, fy, fz = fn * nx, fn * ny, fn * nz
     if fn > 0.0 and mu > 0.0:
         tx, ty, tz = vx - vn * nx, vy - vn * ny, vz - vn * nz
@@ -316,11 +319,11 @@ def ground_contacts(f, stats, body_first, body_count, body_reach, sphere_local, 
                             buf[slot, 3], buf[slot, 4], buf[slot, 5], buf[slot, 6] = nx, ny, nz, depth
                             buf[slot, 7] = mu[s]
             law = sphere_law[g]
-            k, ex, al, m, de = _law_row(laws, law)
+            k, ex, al, m, de, cm = _law_row(laws, law)
             for j in range(found):
                 px, py, pz = buf[j, 0], buf[j, 1], buf[j, 2]
                 vx, vy, vz = _point_velocity(b, px, py, pz, pos, vel, omega)
-                fx, fy, fz, fn = law_force(k, ex, al, m * buf[j, 7], de, v_reg, buf[j, 6],
+                fx, fy, fz, fn = law_force(k, ex, al, m * buf[j, 7], de, cm, v_reg, buf[j, 6],
                                            buf[j, 3], buf[j, 4], buf[j, 5], vx, vy, vz)
                 _apply(f, b, px, py, pz, fx, fy, fz, pos, rot)
                 stats[law] += fn
@@ -332,8 +335,8 @@ def wheel_contacts(f, stats, shoe_body, shoe_side, shoe_pads, shoe_horn, shoe_re
     """Pads and horns of every shoe on the rims of its side. ``shoe_pads`` (N, P) sphere indices
     (-1 unused), ``shoe_horn`` (N,) (-1 none), ``rim_geom`` (W, 4): radius, half gap, disc width,
     face depth [m]."""
-    pk, pe, pa, pm, pd = _law_row(laws, pad_law)
-    hk, he, ha, hm, hd = _law_row(laws, horn_law)
+    pk, pe, pa, pm, pd, pc = _law_row(laws, pad_law)
+    hk, he, ha, hm, hd, hc = _law_row(laws, horn_law)
     for w in range(rim_body.shape[0]):
         rb = rim_body[w]
         radius, half_gap, width, face_depth = rim_geom[w, 0], rim_geom[w, 1], rim_geom[w, 2], rim_geom[w, 3]
@@ -355,20 +358,20 @@ def wheel_contacts(f, stats, shoe_body, shoe_side, shoe_pads, shoe_horn, shoe_re
                     depth, ux, uy, uz, sx, sy, sz = pad_on_rim(lx, ly, lz, sphere_radius[g], radius, half_gap, width)
                     if depth <= 0.0:
                         continue
-                    k, ex, al, m, de = pk, pe, pa, pm, pd
+                    k, ex, al, m, de, cm = pk, pe, pa, pm, pd, pc
                     law = pad_law
                 else:
                     depth, side, face_y = horn_on_faces(lx, ly, lz, sphere_radius[g], radius, half_gap, face_depth)
                     if depth <= 0.0:
                         continue
                     ux, uy, uz, sx, sy, sz = 0.0, -side, 0.0, lx, face_y, lz
-                    k, ex, al, m, de = hk, he, ha, hm, hd
+                    k, ex, al, m, de, cm = hk, he, ha, hm, hd, hc
                     law = horn_law
                 px, py, pz = _world(rb, sx, sy, sz, pos, rot)
                 nx, ny, nz = _world_vector(rb, ux, uy, uz, rot)
                 vax, vay, vaz = _point_velocity(sb, px, py, pz, pos, vel, omega)
                 vbx, vby, vbz = _point_velocity(rb, px, py, pz, pos, vel, omega)
-                fx, fy, fz, fn = law_force(k, ex, al, m, de, v_reg, depth, nx, ny, nz,
+                fx, fy, fz, fn = law_force(k, ex, al, m, de, cm, v_reg, depth, nx, ny, nz,
                                            vax - vbx, vay - vby, vaz - vbz)
                 _apply(f, sb, px, py, pz, fx, fy, fz, pos, rot)
                 _apply(f, rb, px, py, pz, -fx, -fy, -fz, pos, rot)
@@ -376,7 +379,7 @@ def wheel_contacts(f, stats, shoe_body, shoe_side, shoe_pads, shoe_horn, shoe_re
 
 
 @njit(cache=True, inline="always")
-def _sphere_pair_force(f, a, ax, ay, az, ra, b, bx, by, bz, rb, k, ex, al, m, de, v_reg, pos, rot, vel, omega):
+def _sphere_pair_force(f, a, ax, ay, az, ra, b, bx, by, bz, rb, k, ex, al, m, de, cm, v_reg, pos, rot, vel, omega):
     """Force of sphere b (on body b) on an overlapping sphere a (on body a), applied to both; the
     contact point lies between the surfaces. Returns the normal force [N]. Branch-free: call it only
     for spheres that overlap."""
@@ -388,7 +391,7 @@ def _sphere_pair_force(f, a, ax, ay, az, ra, b, bx, by, bz, rb, k, ex, al, m, de
     px, py, pz = bx + s * nx, by + s * ny, bz + s * nz
     vax, vay, vaz = _point_velocity(a, px, py, pz, pos, vel, omega)
     vbx, vby, vbz = _point_velocity(b, px, py, pz, pos, vel, omega)
-    fx, fy, fz, fn = law_force(k, ex, al, m, de, v_reg, depth, nx, ny, nz, vax - vbx, vay - vby, vaz - vbz)
+    fx, fy, fz, fn = law_force(k, ex, al, m, de, cm, v_reg, depth, nx, ny, nz, vax - vbx, vay - vby, vaz - vbz)
     _apply(f, a, px, py, pz, fx, fy, fz, pos, rot)
     _apply(f, b, px, py, pz, -fx, -fy, -fz, pos, rot)
     return fn
@@ -400,7 +403,7 @@ def tooth_contacts(f, stats, shoe_body, shoe_side, shoe_pins, shoe_reach, sprock
                    pos, rot, vel, omega):
     """Pin-end spheres (``shoe_pins`` (N, 2)) of the shoes near each sprocket against its tooth spheres
     (``tooth_first[w] .. + tooth_count[w]`` of the sphere arrays, on ``sprocket_body[w]``)."""
-    k, ex, al, m, de = _law_row(laws, law)
+    k, ex, al, m, de, cm = _law_row(laws, law)
     for w in range(sprocket_body.shape[0]):
         kb = sprocket_body[w]
         for s in range(shoe_body.shape[0]):
@@ -424,7 +427,7 @@ def tooth_contacts(f, stats, shoe_body, shoe_side, shoe_pins, shoe_reach, sprock
                     if ddx * ddx + ddy * ddy + ddz * ddz >= rr * rr:
                         continue
                     stats[law] += _sphere_pair_force(f, sb, px, py, pz, rp, kb, tx, ty, tz, sphere_radius[t],
-                                                     k, ex, al, m, de, v_reg, pos, rot, vel, omega)
+                                                     k, ex, al, m, de, cm, v_reg, pos, rot, vel, omega)
 
 
 @njit(cache=True)
@@ -440,9 +443,9 @@ def pair_contacts(f, stats, pairs, pair_law, sphere_body, sphere_local, sphere_r
         dx, dy, dz = ax - bx, ay - by, az - bz
         if dx * dx + dy * dy + dz * dz >= rr * rr:
             continue
-        k, ex, al, m, de = _law_row(laws, pair_law[p])
+        k, ex, al, m, de, cm = _law_row(laws, pair_law[p])
         stats[pair_law[p]] += _sphere_pair_force(f, a, ax, ay, az, sphere_radius[i], b, bx, by, bz, sphere_radius[j],
-                                                 k, ex, al, m, de, v_reg, pos, rot, vel, omega)
+                                                 k, ex, al, m, de, cm, v_reg, pos, rot, vel, omega)
 
 
 @njit(cache=True)

@@ -36,7 +36,7 @@ class _Bench:
         self.sol = solver
         self.model = build_vehicle(spec, flat_surface(-10.0, 10.0, 5.0), x_range_m=(-8.0, 8.0),
                                    friction_regularisation_mps=solver.friction_regularisation_mps,
-                                   contact_path=solver.contact)
+                                   contact_path=solver.contact, step_size_s=solver.step_size_s)
         self.probe = Probe(self.model)
         self.ctrl = SpeedController(spec.drive, spec.sprocket_pitch_radius_m)
         self.rows: list[tuple] = []

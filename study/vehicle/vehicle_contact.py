@@ -33,11 +33,12 @@ GROUND_BIN_M = 0.25
 ALL_ON = np.ones(4, dtype=np.int64)
 
 
-def law_table(laws: dict) -> np.ndarray:
-    """(L, 5) rows k, exponent, alpha, mu, decay in :data:`LAW_NAMES` order; a law that takes the
-    ground's own friction has mu = 1 (the ground's coefficient multiplies it)."""
+def law_table(laws: dict, step_s: float) -> np.ndarray:
+    """(L, 6) rows k, exponent, alpha, mu, decay, c_max in :data:`LAW_NAMES` order for the step
+    ``step_s`` [s]; a law that takes the ground's own friction has mu = 1 (the ground's coefficient
+    multiplies it)."""
     return np.array([[laws[n].k, laws[n].exponent, laws[n].alpha, laws[n].mu if not laws[n].ground_mu else 1.0,
-                      laws[n].decay_spm] for n in LAW_NAMES], float)
+                      laws[n].decay_spm, laws[n].damping_cap_nspm(step_s)] for n in LAW_NAMES], float)
 
 
 def ground_bins(ground, bin_m: float = GROUND_BIN_M) -> tuple[np.ndarray, np.ndarray, float]:
@@ -60,9 +61,10 @@ class VehicleContact:
     """The compiled contact of one built vehicle: its arrays, the Exudyn object and the last forces.
 
     ``asm`` the assembly (bodies and declared primitives), ``ground`` the run's SurfaceGrid,
-    ``friction_regularisation_mps`` the slip speed below which friction is regularised [m/s]."""
+    ``friction_regularisation_mps`` the slip speed below which friction is regularised [m/s],
+    ``step_s`` the integration step (it bounds the damping, :class:`study.vehicle.contact.PairLaw`) [s]."""
 
-    def __init__(self, asm, ground, friction_regularisation_mps: float):
+    def __init__(self, asm, ground, friction_regularisation_mps: float, step_s: float):
         from study.vehicle import numba_cache
 
         numba_cache.configure()
@@ -77,7 +79,7 @@ class VehicleContact:
         spheres = asm.sphere_list
         nb = len(self.bodies)
         a = {}
-        a["laws"] = law_table(self.laws)
+        a["laws"] = law_table(self.laws, step_s)
         a["v_reg"] = float(friction_regularisation_mps)
         a["active"] = ALL_ON.copy()
         a["sphere_body"] = np.array([index[id(s.body)] for s in spheres], np.int64)

@@ -17,7 +17,7 @@ def integrated_restitution(k: float, exponent: float, alpha: float, mass: float,
     d, v = 0.0, v0   # penetration and its rate
 
     def acc(d_, v_):
-        return -ck.normal_force(k, exponent, alpha, d_, v_) / mass if d_ > 0 else 0.0
+        return -ck.normal_force(k, exponent, alpha, 1e30, d_, v_) / mass if d_ > 0 else 0.0
 
     d, v = 1e-15, v0
     for _ in range(40000):
@@ -50,16 +50,18 @@ def test_the_normal_force_never_pulls():
     rng = np.random.default_rng(1)
     for _ in range(2000):
         depth, rate, alpha = rng.uniform(0, 0.05), rng.normal(0, 10), rng.uniform(0, 5)
-        f = ck.normal_force(2e7, rng.choice([1.0, 1.5]), alpha, depth, rate)
+        f = ck.normal_force(2e7, rng.choice([1.0, 1.5]), alpha, rng.uniform(1e3, 1e6), depth, rate)
         assert f >= 0.0
-    assert ck.normal_force(1e6, 1.0, 0.5, 0.01, -3.0) == 0.0   # separating faster than 1 / alpha
-    assert ck.normal_force(1e6, 1.5, 0.0, 0.01, 0.0) == pytest.approx(1e6 * 0.01 ** 1.5)
+    assert ck.normal_force(1e6, 1.0, 0.5, 1e30, 0.01, -3.0) == 0.0   # separating faster than 1 / alpha
+    assert ck.normal_force(1e6, 1.5, 0.0, 1e30, 0.01, 0.0) == pytest.approx(1e6 * 0.01 ** 1.5)
+    # the damping coefficient stops at c_max: 1e6 * 0.05 * 2 = 1e5 N s/m asked, 2e4 allowed
+    assert ck.normal_force(1e6, 1.0, 2.0, 2e4, 0.05, 1.0) == pytest.approx(5e4 + 2e4)
 
 
 def test_friction_opposes_slip_regularised_and_decays_with_slip():
     # normal +z, the sphere's point slides along +x relative to the ground
     for slip, v_reg, decay, mu in ((0.01, 0.5, 0.0, 0.9), (2.0, 0.5, 0.0, 0.9), (2.0, 0.5, 0.2, 0.9)):
-        fx, fy, fz, fn = ck.law_force(1e6, 1.0, 0.0, mu, decay, v_reg, 0.01, 0.0, 0.0, 1.0, slip, 0.0, 0.0)
+        fx, fy, fz, fn = ck.law_force(1e6, 1.0, 0.0, mu, decay, 1e30, v_reg, 0.01, 0.0, 0.0, 1.0, slip, 0.0, 0.0)
         assert fz == pytest.approx(fn) == pytest.approx(1e4)
         expected = mu * math.exp(-decay * slip) * fn * min(slip / v_reg, 1.0)
         assert fx == pytest.approx(-expected) and fy == 0.0
@@ -89,7 +91,7 @@ def _ground(x, z_rows, y=(-2.0, 0.0, 2.0), mu=0.9):
 
 def _one_body_ground_force(grid, centre, radius=0.03, k=1e6, vel=(0.0, 0.0, 0.0)):
     """Generalised force (6,) on one body carrying one sphere at its centre over ``grid``."""
-    laws = np.array([[k, 1.0, 0.0, 1.0, 0.0]])
+    laws = np.array([[k, 1.0, 0.0, 1.0, 0.0, 1e30]])
     f, stats = np.zeros(6), np.zeros(1)
     pos, rot = np.array([centre], float), np.eye(3)[None].copy()
     vel, omega = np.array([vel], float), np.zeros((1, 3))
