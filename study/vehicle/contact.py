@@ -261,9 +261,11 @@ def hertz_coefficient(tangent_stiffness_npm: float, load_n: float, exponent: flo
 
 
 #: the explicit step holds a damper c on a mass m while h c / m stays below 2 (velocity Verlet, pure
-#: damping); the compiled path's damping coefficient of a pair stops growing at this h c / m of the
-#: lightest body share it acts on (numerical, named in the report's assumptions)
-DAMPING_STEP_LIMIT = 1.0
+#: damping); the compiled path's damping coefficient of a pair, and its regularised friction's, stop
+#: growing at this h c / m of the lightest body share it acts on: a pad between a rim and the ground
+#: bears two of each, at most 1 in all (numerical, named in the report's assumptions; at 1 each a
+#: pad squeezed between the idler and a wall's edge chattered at half the step rate)
+DAMPING_STEP_LIMIT = 0.5
 
 
 @dataclass(frozen=True)
@@ -282,8 +284,9 @@ class PairLaw:
     light_mass_kg: float = math.inf
 
     def damping_cap_nspm(self, step_s: float) -> float:
-        """c_max = DAMPING_STEP_LIMIT m / h [N s/m]: Hunt-Crossley's damping alpha F grows with the load, and
-        a pad squeezed by a wall strike (100s of kN) would need more than the explicit step holds."""
+        """c_max = DAMPING_STEP_LIMIT m / h [N s/m]: Hunt-Crossley's damping alpha F and the regularised
+        friction's mu F / v_reg grow with the load, and a pad squeezed by a wall strike (100s of kN)
+        would need more than the explicit step holds."""
         return DAMPING_STEP_LIMIT * self.light_mass_kg / step_s
 
 

@@ -156,7 +156,8 @@ def law_force(k, exponent, alpha, mu, decay, cmax, v_reg, depth, nx, ny, nz, vx,
     """Contact force (fx, fy, fz) on the partner that n points to, and its normal part fn [N]: unit
     normal n, penetration ``depth`` [m], velocity v of that partner's point relative to the other's
     [m/s]; Hunt-Crossley normal force (damping at most ``cmax``), friction mu exp(-decay slip) fn
-    against the slip, regularised below ``v_reg`` [m/s]."""
+    against the slip, regularised below ``v_reg`` [m/s] and below mu fn / cmax (the regularised
+    friction is a damper mu fn / v_reg: under a heavy load it too is held to the explicit step's bound)."""
     vn = vx * nx + vy * ny + vz * nz
     fn = normal_force(k, exponent, alpha, cmax, depth, -vn)
     fx, fy, fz = fn * nx, fn * ny, fn * nz
@@ -164,7 +165,7 @@ def law_force(k, exponent, alpha, mu, decay, cmax, v_reg, depth, nx, ny, nz, vx,
         tx, ty, tz = vx - vn * nx, vy - vn * ny, vz - vn * nz
         slip = math.sqrt(tx * tx + ty * ty + tz * tz)
         m = mu * math.exp(-decay * slip) if decay > 0.0 else mu
-        s = m * fn / (slip if slip > v_reg else v_reg)
+        s = m * fn / max(slip, v_reg, m * fn / cmax)
         fx, fy, fz = fx - s * tx, fy - s * ty, fz - s * tz
     return fx, fy, fz, fn
 

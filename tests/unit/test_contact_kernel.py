@@ -65,6 +65,9 @@ def test_friction_opposes_slip_regularised_and_decays_with_slip():
         assert fz == pytest.approx(fn) == pytest.approx(1e4)
         expected = mu * math.exp(-decay * slip) * fn * min(slip / v_reg, 1.0)
         assert fx == pytest.approx(-expected) and fy == 0.0
+    # under a heavy load the regularised zone widens: the friction's damping mu fn / v stays at c_max
+    fx, *_ = ck.law_force(1e6, 1.0, 0.0, 0.9, 0.0, 1e3, 0.5, 0.05, 0.0, 0.0, 1.0, 0.01, 0.0, 0.0)
+    assert fx == pytest.approx(-1e3 * 0.01)
 
 
 def brute_closest(p, a, b, c, n=200):
