@@ -31,7 +31,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from study.config.loader import load_run_scenario  # noqa: E402
 from study.config.scenario import RunScenario  # noqa: E402
-from study.simulate import build_model  # noqa: E402
+from study.run.simulate import build_model  # noqa: E402
 from study.vehicle.contact import ALL_FAMILIES, FAMILIES  # noqa: E402
 from study.vehicle.solver import phase_settings, solver_type  # noqa: E402
 
@@ -62,7 +62,7 @@ def compile_time() -> float:
     """Wall seconds of a fresh process's first kernel evaluation with an empty numba cache (the
     compile), less the same process's import and build."""
     code = ("import time, numpy as np; from study.config.loader import load_run_scenario; "
-            "from study.simulate import build_model; sc = load_run_scenario(%r); _, _, m = build_model(sc); "
+            "from study.run.simulate import build_model; sc = load_run_scenario(%r); _, _, m = build_model(sc); "
             "n = 6 * len(m.contact.bodies); t = time.perf_counter(); m.contact.evaluate(np.zeros(n), np.zeros(n)); "
             "print(time.perf_counter() - t)") % str(BASE)
     with tempfile.TemporaryDirectory() as cache:

@@ -33,7 +33,7 @@ def run_at(rate_hz: int, duration_s: float, friction_zone_mps: float | None = No
            contact: str | None = None) -> dict:
     """y1-y5 and the RTF of the base run at h = 1 / ``rate_hz`` s (``friction_zone_mps``: the friction
     regularisation velocity [m/s], None: the scenario's; ``contact``: the contact path, None: the default)."""
-    from study.simulate import simulate
+    from study.run.simulate import simulate
 
     base = load_run_scenario(BASE)
     solver = {"step_size_s": 1.0 / rate_hz, "arm_tilt_inertia_scale": arm_tilt_scale}

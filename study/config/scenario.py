@@ -109,6 +109,6 @@ class RunScenarioFile(_RunFields):
 
 
 class RunScenario(_RunFields):
-    """A resolved run: the vehicle file loaded. What :func:`study.simulate.simulate` takes."""
+    """A resolved run: the vehicle file loaded. What :func:`study.run.simulate.simulate` takes."""
 
     vehicle: VehicleSpec

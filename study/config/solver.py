@@ -67,7 +67,7 @@ class SolverSettings(StrictModel):
                                 description="Time below the stuck speed after which the run ends 'not_passed' [s].")
     rollback_limit_m: float = Field(
         1.0, gt=0, le=10.0, description="Obstacle runs: a hull that moved back more than this from the farthest point it "
-        "reached has bounced or rolled back, and the run ends 'not_passed' [m] (study/run_end.py).")
+        "reached has bounced or rolled back, and the run ends 'not_passed' [m] (study/run/end_rules.py).")
     tip_limit_deg: float = Field(45.0, gt=0, le=90.0,
                                  description="Roll or pitch beyond which the vehicle counts as tipped [deg].")
     check_interval_s: float = Field(

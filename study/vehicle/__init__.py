@@ -1,4 +1,4 @@
-"""The 3-D multibody tracked-vehicle model (Exudyn). With ``study.simulate`` the only code importing Exudyn.
+"""The 3-D multibody tracked-vehicle model (Exudyn). With ``study.run`` the only code importing Exudyn.
 
 Subsystems, each built from its own block of the vehicle file into one ``assembly.Assembly``:
 ``hull``, ``sprocket``, ``idler`` (on its crank, with the hydraulic tensioner), ``suspension`` (arm,

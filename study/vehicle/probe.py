@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from study.channels import SEATS
+from study.shared.channels import SEATS
 from study.vehicle import geometry
 from study.vehicle.builder import GRAVITY_MPS2, Body, VehicleModel
 from study.vehicle.exu import exu
@@ -55,7 +55,7 @@ class Probe:
                 math.atan2(rot[1, 0], rot[0, 0]))
 
     def seat_accelerations(self, rot: np.ndarray) -> list[np.ndarray]:
-        """Seat accelerations (one (3,) per seat of study.channels.SEATS) in the hull frame, gravity excluded [m/s^2]."""
+        """Seat accelerations (one (3,) per seat of study.shared.channels.SEATS) in the hull frame, gravity excluded [m/s^2]."""
         out = []
         for p in self.seats:
             a = np.asarray(self.mbs.GetObjectOutputBody(self.m.hull.body, OVT.Acceleration, localPosition=p))

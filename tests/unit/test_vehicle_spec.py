@@ -82,7 +82,7 @@ def test_the_papers_slip_law_constant_is_refused_where_it_cannot_act(tmp_path):
     from ruamel.yaml import YAML
 
     from study.config.loader import load_run_scenario
-    from study.errors import InputError
+    from study.shared.errors import InputError
 
     yaml = YAML(typ="safe")
     doc = yaml.load(REFERENCE.read_text())
