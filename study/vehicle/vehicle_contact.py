@@ -148,7 +148,7 @@ class VehicleContact:
         return 0 if body.position[1] >= asm.origin[1] else 1
 
     def _shoes(self, a: dict, asm, index: dict, spheres) -> None:
-        shoes = sorted({index[id(s.body)] for s in spheres if s.material == PAD})
+        shoes = sorted({index[id(s.body)] for s in spheres if s.material in (PAD, PIN, HORN)})
         row = {b: k for k, b in enumerate(shoes)}
         pads = [[] for _ in shoes]
         pins = [[] for _ in shoes]
@@ -163,16 +163,16 @@ class VehicleContact:
                 pins[row[b]].append(i)
             elif s.material == HORN:
                 horn[row[b]] = i
-        width = max(len(p) for p in pads)
+        width = max([1] + [len(p) for p in pads])
         a["shoe_body"] = np.array(shoes, np.int64)
         a["shoe_side"] = np.array([self._side(self.bodies[b], asm) for b in shoes], np.int64)
         a["shoe_pads"] = np.array([p + [-1] * (width - len(p)) for p in pads], np.int64)
-        pin_width = max(1, max(len(p) for p in pins))
+        pin_width = max([1] + [len(p) for p in pins])
         a["shoe_pins"] = np.array([p + [-1] * (pin_width - len(p)) for p in pins], np.int64)
         a["shoe_horn"] = horn
         local, radius = a["sphere_local"], a["sphere_radius"]
         a["shoe_reach"] = np.array([max(np.linalg.norm(local[i]) + radius[i] for i in pads[k] + pins[k]
-                                        + ([int(horn[k])] if horn[k] >= 0 else [])) for k in range(len(shoes))])
+                                        + ([int(horn[k])] if horn[k] >= 0 else [])) for k in range(len(shoes))], float)
 
     def _argument_tuple(self) -> tuple:
         a, w = self.arrays, self.work
