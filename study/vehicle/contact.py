@@ -318,4 +318,5 @@ def pair_laws(spec: VehicleSpec) -> dict[str, PairLaw]:
                                c.ground_friction_decay_spm, True, pad),
         "pin/ground": PairLaw(steel_k, 1.0, alpha(c.tooth_restitution), 1.0, c.ground_friction_decay_spm, True, pin),
         "tooth/ground": PairLaw(steel_k, 1.0, alpha(c.tooth_restitution), c.wheel_friction, light_mass_kg=pin),
+        "pad/pad": PairLaw(c.ground_stiffness_npm, 1.0, alpha(c.ground_restitution), 0.0, light_mass_kg=pad),
     }

@@ -22,7 +22,7 @@ from study.vehicle.exu import exu, items
 
 #: the kernel's law rows, in order (:func:`study.vehicle.contact.pair_laws` names)
 LAW_NAMES = ("pad/ground", "pad/wheel", "horn/wheel", "pin/tooth", "hull/ground", "bump stop", "horn/ground",
-             "pin/ground", "tooth/ground")
+             "pin/ground", "tooth/ground", "pad/pad")
 #: the law a sphere of each material has on the ground (materials not listed never touch it)
 GROUND_LAW = {PAD: "pad/ground", HORN: "horn/ground", PIN: "pin/ground", TOOTH: "tooth/ground",
               HULL: "hull/ground"}
@@ -126,9 +126,10 @@ class VehicleContact:
                                         for f, n in zip(a["tooth_first"], a["tooth_count"])])
         a["tooth_law"] = law["pin/tooth"]
         # bump stops: consecutive pairs (arm sphere, hull sphere)
-        stops = [i for i, s in enumerate(spheres) if s.material == STOP]
-        a["pairs"] = np.array(stops, np.int64).reshape(-1, 2)
-        a["pair_law"] = np.full(len(a["pairs"]), law["bump stop"], np.int64)
+        stops = np.array([i for i, s in enumerate(spheres) if s.material == STOP], np.int64).reshape(-1, 2)
+        neighbours = self._neighbour_pads(asm, index, spheres)
+        a["pairs"] = np.concatenate([stops, neighbours]).astype(np.int64).reshape(-1, 2)
+        a["pair_law"] = np.array([law["bump stop"]] * len(stops) + [law["pad/pad"]] * len(neighbours), np.int64)
         self.arrays = a
         ref = np.array([asm.mbs.GetNodeParameter(b.node, "referenceCoordinates") for b in self.bodies], float)
         self.ref_pos, self.ref_rot = ref[:, :3].copy(), ref[:, 3:].copy()
@@ -173,6 +174,26 @@ class VehicleContact:
         local, radius = a["sphere_local"], a["sphere_radius"]
         a["shoe_reach"] = np.array([max(np.linalg.norm(local[i]) + radius[i] for i in pads[k] + pins[k]
                                         + ([int(horn[k])] if horn[k] >= 0 else [])) for k in range(len(shoes))], float)
+
+    @staticmethod
+    def _neighbour_pads(asm, index: dict, spheres) -> np.ndarray:
+        """Pairs (P, 2) of sphere indices: in each wheel lane, a shoe's front pad and the next shoe's rear
+        pad (the shoes meet there when the chain bends far about a pin: 52 deg for the reference shoe)."""
+        by_body: dict[int, list[int]] = {}
+        for i, s in enumerate(spheres):
+            if s.material == PAD:
+                by_body.setdefault(index[id(s.body)], []).append(i)
+        shoes = [index[id(b)] for b in asm.bodies if index[id(b)] in by_body]   # in loop order, side by side
+        pairs = []
+        for side in (0, 1):
+            loop = [b for b in shoes if (asm.bodies[b].position[1] >= asm.origin[1]) == (side == 0)]
+            for k, b in enumerate(loop):
+                nxt = loop[(k + 1) % len(loop)]
+                for lane in (+1.0, -1.0):
+                    front = max((i for i in by_body[b] if spheres[i].local[1] * lane > 0), key=lambda i: spheres[i].local[0])
+                    rear = min((i for i in by_body[nxt] if spheres[i].local[1] * lane > 0), key=lambda i: spheres[i].local[0])
+                    pairs.append((front, rear))
+        return np.array(pairs, np.int64).reshape(-1, 2)
 
     def _argument_tuple(self) -> tuple:
         a, w = self.arrays, self.work
