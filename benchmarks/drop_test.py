@@ -1,7 +1,7 @@
 """Drop test: the reference vehicle released level from 0.3 m onto flat pavement, beside the bounce
 damping its suspension gives in free decay.
 
-Usage: python benchmarks/drop_test.py [--height 0.3] [--contact vehicle|general] [--append]
+Usage: python benchmarks/drop_test.py [--height 0.3] [--contact vehicle|general] [--vehicle FILE] [--append]
 
 Prints the hull's vertical impact and rebound speeds and their ratio against what a linear oscillator
 at the bounce damping ratio of the free-decay run returns (exp(-zeta pi / sqrt(1 - zeta^2))): the
@@ -33,9 +33,10 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--height", type=float, default=0.3, help="drop height [m]")
     ap.add_argument("--contact", default="vehicle", choices=("vehicle", "general"), help="contact path")
+    ap.add_argument("--vehicle", type=Path, default=REFERENCE, help="vehicle file (default: the reference vehicle)")
     ap.add_argument("--append", action="store_true", help="append the figures to RESULTS.md")
     args = ap.parse_args(argv)
-    spec = VehicleSpec.model_validate(YAML(typ="safe").load(REFERENCE.read_text()))
+    spec = VehicleSpec.model_validate(YAML(typ="safe").load(args.vehicle.read_text()))
     sol = SolverSettings(contact=args.contact)
     t0 = time.perf_counter()
     decay = free_decay(spec, "bounce", settle_s=1.0, duration_s=3.0, solver=sol)

@@ -1,7 +1,8 @@
 """Nose landing: the reference vehicle over a 2.0 m trench at walking pace, where its nose dips and the
 front idler lands on the far pavement.
 
-Usage: python benchmarks/nose_landing.py [--width 2.0] [--speed 7.2] [--contact vehicle|general] [--append]
+Usage: python benchmarks/nose_landing.py [--width 2.0] [--speed 7.2] [--contact vehicle|general] [--vehicle FILE]
+       [--append]
 
 A 2.0 m trench (0.68 m inside the static capability) at 7.2 km/h, near edge 7 m ahead. The front wheels
 hang over the gap and the nose dips slowly until the idler comes down on the far side. Prints the
@@ -51,8 +52,8 @@ def idler_landing(t: np.ndarray, vz: np.ndarray) -> dict:
             "restitution": rebound / impact if impact > 0 else float("nan")}
 
 
-def run(width_m: float, speed_kmh: float, contact: str) -> tuple:
-    vehicle = YAML(typ="safe").load(REFERENCE.read_text())
+def run(width_m: float, speed_kmh: float, contact: str, vehicle_file: Path = REFERENCE) -> tuple:
+    vehicle = YAML(typ="safe").load(vehicle_file.read_text())
     sc = RunScenario.model_validate({
         "vehicle": vehicle, "speed_kmh": speed_kmh, "distance_m": 17.0, "settle_s": 1.0,
         "terrain": {"type": "trench", "width_m": width_m, "depth_m": 2.0, "position_m": 7.0, "length_m": 40.0},
@@ -65,9 +66,10 @@ def main(argv=None) -> int:
     ap.add_argument("--width", type=float, default=2.0, help="trench width [m]")
     ap.add_argument("--speed", type=float, default=7.2, help="speed [km/h]")
     ap.add_argument("--contact", default="vehicle", choices=("vehicle", "general"), help="contact path")
+    ap.add_argument("--vehicle", type=Path, default=REFERENCE, help="vehicle file (default: the reference vehicle)")
     ap.add_argument("--append", action="store_true", help="append the figures to RESULTS.md")
     args = ap.parse_args(argv)
-    sc, r = run(args.width, args.speed, args.contact)
+    sc, r = run(args.width, args.speed, args.contact, args.vehicle)
     ts = r.timeseries
     lines = [f"- {args.width:g} m trench at {args.speed:g} km/h, contact path {args.contact}: {r.outcome} {r.reason}".rstrip()]
     if ts:
