@@ -126,7 +126,7 @@ class StudyFile(StrictModel):
                       description="Study name (folder and report name): one folder name, no '/' and no leading '.'.")
     description: str = Field("", description="Free text.")
     study_type: Literal[STUDY_KIND_NAMES] = Field(
-        "other", description="The kind of study (study.study_kinds): selects its tables and its threshold speeds "
+        "other", description="The kind of study (study.shared.study_kinds): selects its tables and its threshold speeds "
                              "(ride-limited per road roughness, or rated per obstacle size).")
     base: str = Field(..., description="Path of the base run scenario file, relative to this file.")
     variables: list[DesignVariable] = Field(..., min_length=1, description="Design variables.")

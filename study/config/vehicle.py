@@ -153,18 +153,32 @@ class Sprocket(StrictModel):
 
 
 class Idler(DualWheel):
-    """Front idler on a preloaded, sliding tensioner (spring along the hull's x axis)."""
+    """The idler on a crank: an arm pivoted on the hull whose rotation a hydraulic tensioner resists.
+
+    The crank runs from its pivot to the idler axle at ``crank_angle_deg`` above the horizontal,
+    the pivot inboard along the hull's x (behind a front idler, ahead of a rear one) and below the
+    axle, so that the track's pull on the idler and an upward load on it (a nose landing) both
+    stroke the tensioner. The tensioner cylinder acts on the crank at the idler axle, normal to the
+    crank: its stiffness, preload and damping along the cylinder act about the pivot times the
+    crank length squared (study/vehicle/idler.py)."""
 
     x_m: float = Field(..., ge=-MAX_DIMENSION_M, le=MAX_DIMENSION_M,
                        description="Nominal axle x in the hull frame; the loop closure moves it forward/back [m].")
     z_m: float = Field(..., ge=-MAX_DIMENSION_M, le=MAX_DIMENSION_M, description="Axle height in the hull frame [m].")
-    tensioner_stiffness_npm: float = Field(..., gt=0, le=MAX_STIFFNESS,
-                                           description="Tensioner spring stiffness along x [N/m].")
-    tensioner_preload_n: float = Field(..., gt=0, le=MAX_FORCE,
-                                       description="Tensioner spring force at the assembled position [N].")
-    tensioner_damping_ratio: float = Field(
-        ..., gt=0, le=2, description="Damping ratio of the tensioner (grease cylinder) against half the vehicle's mass, "
-        "the mass it stops when an obstacle holds the track front [-] (study/vehicle/contact.py).")
+    crank_length_m: float = Field(..., gt=0, le=MAX_DIMENSION_M, description="Crank length, pivot to idler axle [m].")
+    crank_angle_deg: float = Field(
+        ..., gt=0, lt=90, description="Angle of the crank (pivot to idler axle) above the horizontal at the design "
+        "position; the pivot lies below the axle and inboard of it along x [deg].")
+    crank_mass_kg: float = Field(..., gt=0, le=MAX_PART_MASS_KG, description="Crank mass with its axle spindle [kg].")
+    tensioner_stiffness_npm: float = Field(
+        ..., gt=0, le=MAX_STIFFNESS, description="Stiffness of the tensioner along its cylinder [N/m] (a hydraulic "
+        "cylinder on a gas accumulator: n p A^2 / V).")
+    tensioner_preload_n: float = Field(
+        ..., gt=0, le=MAX_FORCE, description="Tensioner cylinder force at the design position [N] (charge pressure "
+        "times piston area); it sets the static track tension through the crank (study/vehicle/geometry.py).")
+    tensioner_damping_nspm: float = Field(
+        ..., ge=0, le=MAX_DAMPING, description="Damping of the tensioner along its cylinder [N s/m] (the orifice "
+        "between cylinder and accumulator, linearised).")
 
 
 class SupportRollers(DualWheel):
@@ -281,11 +295,21 @@ class Contact(StrictModel):
                                  description="Guide horn/wheel disc face Coulomb coefficient [-].")
     hull_friction: float = Field(0.5, ge=0, le=MAX_FRICTION, description="Hull/ground Coulomb coefficient [-].")
     ground_friction_decay_spm: float = Field(
-        0.0, ge=0, le=0,
-        description="Paper's slip law mu(v) = mu_s exp(-c v): constant c [s/m], its value lost. Not applied: "
-        "Exudyn's GeneralContact has one Coulomb coefficient per material pair (regularised below "
-        "solver.friction_regularisation_mps), so only 0 (mu = mu_s at every slip speed) is accepted, and a "
-        "value that would not act is refused [s/m].")
+        0.0, ge=0, le=10.0,
+        description="Paper's slip law mu(v) = mu_s exp(-c v) of the pads on the ground: constant c [s/m] (its value "
+        "lost in the paper). Applied by the compiled contact path (solver.contact 'vehicle'); Exudyn's GeneralContact "
+        "has one Coulomb coefficient per material pair, so a run on it refuses a value other than 0.")
+    wheel_contact_exponent: float = Field(
+        1.5, ge=1.0, le=3.0,
+        description="Exponent n of the pad/wheel law F = K d^n (compiled path): 1.5, Hertz's point contact of the "
+        "pad sphere on the rubber tyre; K is set so that the tangent stiffness at a pad's static share of the "
+        "wheel load is wheel_stiffness_npm [-].")
+    ground_contact_exponent: float = Field(
+        1.0, ge=1.0, le=3.0, description="Exponent n of the pad/ground law F = k d^n (compiled path) [-].")
+    restitution_impact_speed_mps: float = Field(
+        1.0, gt=0, le=20.0,
+        description="Impact speed at which every pair's coefficient of restitution is stated (compiled path): a "
+        "Hunt-Crossley contact returns e of that impact whatever mass it stops, and more of a slower one [m/s].")
 
 
 class Seats(StrictModel):
@@ -337,7 +361,7 @@ class VehicleSpec(StrictModel):
         """Mass of both sides' wheels, arms, sprockets, idlers, rollers and tracks [kg]."""
         rw, s = self.road_wheels, self.suspension
         side = (rw.count * (rw.mass_kg + s.arm_mass_kg) + self.sprocket.mass_kg + self.idler.mass_kg
-                + len(self.support_rollers.x_m) * self.support_rollers.mass_kg + self.track.shoes * self.track.mass_kg)
+                + self.idler.crank_mass_kg + len(self.support_rollers.x_m) * self.support_rollers.mass_kg + self.track.shoes * self.track.mass_kg)
         return 2.0 * side
 
     @property
@@ -347,6 +371,6 @@ class VehicleSpec(StrictModel):
 
     @property
     def body_count(self) -> int:
-        """Rigid bodies of the model: hull + per side sprocket, idler, wheels, arms, rollers, shoes."""
-        side = 2 + 2 * self.road_wheels.count + len(self.support_rollers.x_m) + self.track.shoes
+        """Rigid bodies of the model: hull + per side sprocket, idler and its crank, wheels, arms, rollers, shoes."""
+        side = 3 + 2 * self.road_wheels.count + len(self.support_rollers.x_m) + self.track.shoes
         return 1 + 2 * side

@@ -1,39 +1,71 @@
-"""Contact laws of the vehicle model: every pair's stiffness and damping, damping from physical properties.
+"""Contact laws of the vehicle model: every pair's stiffness, exponent, dissipation and friction, each
+from a physical property in the vehicle file.
 
-Exudyn's ``GeneralContact`` applies a linear penalty law per contact point, F = k d + c d' (d the
-penetration), with the stiffness of the two partners in series and their damping in parallel
-(summed; Exudyn docs, ``GeneralContact.AddSphereWithMarker``). A linear spring-damper of stiffness k
-acting on a mass m with damping c = 2 zeta sqrt(k m) returns a fraction
+**The compiled path** (solver ``contact: vehicle``, the default; :func:`pair_laws`, applied by
+:mod:`study.vehicle.contact_kernel`). Every pair's normal force is Hunt and Crossley's (1975, Trans.
+ASME J. Appl. Mech. 42, 440-445), as the paper's Hertz-type contact with damping,
+
+    F = k d^n (1 + alpha d'),   clipped at zero,
+
+d the penetration and d' its rate. Its damping grows with the penetration, so the force starts at
+zero when a contact closes and ends at zero when it opens: it never pulls. And its dissipation does
+not depend on the mass behind the contact: m v dv/dd = -k d^n (1 + alpha v) separates and its right
+side integrates to zero over an impact, so the coefficient of restitution e of an impact at speed v
+solves beta - ln(1 + beta) = -beta e - ln(1 - beta e), beta = alpha v, whatever the mass, stiffness
+and exponent (:func:`hunt_crossley_restitution`). That is the point of it here: a linear
+spring-damper's restitution holds only for the mass its damping was derived against, and a pad's
+damping derived against the pad's 5 kg left the 5 t a pad stops in a nose landing at 1 % of
+critical (model 0.5.0: the front idler landed at a restitution of 0.87). With Hunt-Crossley, each
+pair's alpha follows from its materials' restitution e at an impact speed v_ref
+(``contact.restitution_impact_speed_mps``, 1 m/s: the hull-scale landings of the obstacle runs are
+1-2.5 m/s), :func:`hunt_crossley_alpha`, and a pad's slap and a hull landing on the same pads both
+return e of their impact speed (e falls as the impact gets faster, as rubber's does). The
+vehicle-scale dissipation of a landing is then where a vehicle has it: the road-wheel dampers, the
+idler's crank on its hydraulic tensioner (:mod:`study.vehicle.idler`), the track's pin bushings.
+
+- pad/wheel (road wheels, idler, rollers, sprocket hub): n = ``wheel_contact_exponent`` (1.5, Hertz's
+  point contact of the pad sphere on the rubber tyre; Johnson 1985, Contact Mechanics, 4.2), k such
+  that the tangent stiffness at a pad's static share of a wheel's load (:func:`static_pad_load_n`) is
+  ``wheel_stiffness_npm`` (:func:`hertz_coefficient`), e ``wheel_restitution``, Coulomb
+  ``wheel_friction``; the rims are exact cylinders (the reference path's 48 facets are not);
+- horn/wheel: linear, ``wheel_stiffness_npm``, e and friction of the rubber on the discs' faces;
+- pad/ground: n = ``ground_contact_exponent`` (1: the paper's linear track/pavement law),
+  ``ground_stiffness_npm``, e ``ground_restitution``, friction the ground's own coefficient with the
+  paper's slip dependence mu(v) = mu_s exp(-c v), c = ``ground_friction_decay_spm``;
+- pin/tooth: linear, ``tooth_stiffness_npm``, e ``tooth_restitution``, no friction;
+- hull/ground: linear, ``hull_stiffness_npm``, e ``hull_restitution``, Coulomb ``hull_friction``;
+- bump stop: linear, ``bump_stop_stiffness_npm``, e ``bump_stop_restitution``;
+- pins, teeth and horns on the ground (rare: an obstacle's edge): the pin or tooth sphere's own
+  stiffness (2 ``tooth_stiffness_npm``) and restitution, the horn the pad's ground law.
+Friction is regularised below ``solver.friction_regularisation_mps`` (F = mu N v / v_reg there).
+
+**The reference path** (``contact: general``, Exudyn's ``GeneralContact``; :func:`linear_laws`,
+applied by :mod:`study.vehicle.general_contact`) is model 0.5.0's: a linear penalty law per contact
+point, F = k d + c d', with the stiffness of the two partners in series and their damping in
+parallel, unclipped (the damper pulls while a contact opens: wheel loads went to -7 kN). A linear
+spring-damper of stiffness k acting on a mass m with damping c = 2 zeta sqrt(k m) returns
 
     e = exp(-zeta pi / sqrt(1 - zeta^2))   <=>   zeta = -ln e / sqrt(pi^2 + ln^2 e)
 
-of the impact speed (coefficient of restitution, contact ending when the penetration returns to 0).
-So each pair's damping is computed from a coefficient of restitution of its materials (vehicle file,
-each value with its source) and the *effective mass* the contact acts on, m = m1 m2 / (m1 + m2),
-where a body's share is its mass divided by the contact points that carry it together (see
-:func:`contact_laws`): n contacts in parallel, each with the damping of its share M / n, give the
-whole mass M the same damping ratio (zeta_M = sqrt(n) c / (2 sqrt(k M)) = zeta).
-
-The tensioner (a grease cylinder: stiff, damped by the grease's flow) gets a damping ratio against
-the half of the vehicle it stops when the track front is held by an obstacle.
-
-Pairs and who carries the damping (the parallel sum puts it on one partner):
-
-- pad/ground: the ground triangles (pad spheres 0);
-- pad/wheel rim, horn/rim: the rim triangles;
-- pin/tooth: half on each sphere;
-- hull/ground: the hull spheres carry theirs less the ground triangles' value;
-- bump stop: the hull-side stop sphere.
+of the impact speed, so each pair's damping there follows from its restitution and the *effective
+mass* it acts on, m = m1 m2 / (m1 + m2), a body's share being its mass over the contact points that
+carry it together (:func:`linear_laws`): n contacts in parallel, each damped for its share M / n,
+damp M at the same ratio (zeta_M = sqrt(n) c / (2 sqrt(k M)) = zeta). Who carries the damping (the
+parallel sum puts it on one partner): pad/ground the ground triangles; pad/rim and horn/rim the rim
+triangles; pin/tooth half on each sphere; hull/ground the hull spheres less the ground triangles'
+value; bump stop the hull-side stop sphere. GeneralContact has one Coulomb coefficient per material
+pair: a vehicle file with a slip-dependent ground friction is refused on it.
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.optimize import brentq
 
 from study.config.vehicle import Contact, VehicleSpec
-from study.vehicle.exu import items
 from study.vehicle.geometry import hull_contact_spheres
 from study.vehicle.inertia import crank_inertia
 
@@ -81,7 +113,7 @@ def reduced_mass_kg(m1: float, m2: float = math.inf) -> float:
 
 
 @dataclass(frozen=True)
-class ContactLaws:
+class LinearLaws:
     """Stiffness [N/m] and damping [N s/m] of every contact primitive, and the effective masses [kg] used.
 
     ``*_sphere_*`` values go on the sphere markers, ``*_triangles_*`` on the triangle meshes; the pair's
@@ -99,7 +131,6 @@ class ContactLaws:
     hull_sphere_d: float
     stop_sphere_k: float
     stop_sphere_d: float
-    tensioner_d: float
     effective_mass_kg: dict
 
     def table(self) -> list[dict]:
@@ -143,7 +174,7 @@ def hull_contacts_per_row(spec: VehicleSpec) -> int:
     return int(np.sum(np.isclose(centres[:, 0], centres[0, 0])))
 
 
-def contact_laws(spec: VehicleSpec) -> ContactLaws:
+def linear_laws(spec: VehicleSpec) -> LinearLaws:
     """Every contact primitive's stiffness and damping for ``spec`` (see the module docstring).
 
     Effective masses (each body's share, m1 m2 / (m1 + m2) for two bodies):
@@ -154,8 +185,7 @@ def contact_laws(spec: VehicleSpec) -> ContactLaws:
     - pin/tooth: half a shoe (two pin ends) against the sprocket;
     - hull/ground: the vehicle's mass over the spheres of one row across the hull (a nose or belly
       strike loads a row);
-    - bump stop: the road wheel and arm reduced to the stop's lever, on the hull;
-    - tensioner: half the vehicle's mass (the track front held by an obstacle, one tensioner a side).
+    - bump stop: the road wheel and arm reduced to the stop's lever, on the hull.
     """
     c, t, su, rw = spec.contact, spec.track, spec.suspension, spec.road_wheels
     k_ground_trig = GROUND_TRIANGLE_STIFFNESS_FACTOR * c.ground_stiffness_npm
@@ -169,10 +199,9 @@ def contact_laws(spec: VehicleSpec) -> ContactLaws:
     lever = su.bump_stop_lever_m
     arm_pivot_inertia = crank_inertia(su.arm_mass_kg, su.arm_length_m, 0.0)[1] + 0.25 * su.arm_mass_kg * su.arm_length_m ** 2
     m_stop = (rw.mass_kg * su.arm_length_m ** 2 + arm_pivot_inertia) / lever ** 2
-    m_tensioner = 0.5 * spec.total_mass_kg
     masses = {"pad/ground": reduced_mass_kg(m_pad), "pad/wheel": reduced_mass_kg(m_pad, m_wheel_per_pad),
               "pin/tooth": reduced_mass_kg(m_pin), "hull/ground": reduced_mass_kg(m_hull),
-              "bump stop": reduced_mass_kg(m_stop), "tensioner": m_tensioner}
+              "bump stop": reduced_mass_kg(m_stop)}
     d_ground = damping_nspm(c.ground_stiffness_npm, masses["pad/ground"], damping_ratio(c.ground_restitution))
     d_rim = damping_nspm(c.wheel_stiffness_npm, masses["pad/wheel"], damping_ratio(c.wheel_restitution))
     k_tooth = 2.0 * c.tooth_stiffness_npm  # each of the pin and tooth spheres: the pair is tooth_stiffness_npm
@@ -181,51 +210,113 @@ def contact_laws(spec: VehicleSpec) -> ContactLaws:
     d_hull = damping_nspm(c.hull_stiffness_npm, masses["hull/ground"], damping_ratio(c.hull_restitution))
     k_stop = 2.0 * su.bump_stop_stiffness_npm
     d_stop = damping_nspm(su.bump_stop_stiffness_npm, masses["bump stop"], damping_ratio(su.bump_stop_restitution))
-    idl = spec.idler
-    d_tensioner = damping_nspm(idl.tensioner_stiffness_npm, m_tensioner, idl.tensioner_damping_ratio)
-    return ContactLaws(
+    return LinearLaws(
         ground_triangles_k=k_ground_trig, ground_triangles_d=d_ground, pad_sphere_k=k_pad,
         rim_triangles_k=k_rim, rim_triangles_d=d_rim, tooth_sphere_k=k_tooth, tooth_sphere_d=0.5 * d_tooth,
         hull_sphere_k=k_hull, hull_sphere_d=max(d_hull - d_ground, 0.0), stop_sphere_k=k_stop, stop_sphere_d=d_stop,
-        tensioner_d=d_tensioner, effective_mass_kg=masses)
+        effective_mass_kg=masses)
 
 
-def set_friction_pairings(gc, contact: Contact, ground_mu: list[float]) -> None:
-    """Coulomb coefficients of every material pair (regularised by the GeneralContact); ``ground_mu``
-    the ground's distinct friction values, material GROUND0 + i each."""
-    n = GROUND0 + len(ground_mu)
-    f = np.zeros((n, n))
+# -- the compiled path's laws: Hunt-Crossley normal force, regularised Coulomb friction ---------------------
+def hunt_crossley_restitution(beta: float) -> float:
+    """Coefficient of restitution e of a Hunt-Crossley contact F = k d^n (1 + alpha d') hit at speed v,
+    as a function of beta = alpha v alone: whatever the mass it stops, the stiffness and the exponent.
 
-    def pair(a, b, mu):
-        f[a, b] = f[b, a] = mu
-
-    pair(PAD, RIM, contact.wheel_friction)
-    pair(HORN, RIM, contact.horn_friction)
-    for g, mu in enumerate(ground_mu):
-        for m in (PAD, HORN, PIN):
-            pair(m, GROUND0 + g, mu)
-        pair(TOOTH, GROUND0 + g, contact.wheel_friction)
-        pair(HULL, GROUND0 + g, contact.hull_friction)
-    gc.SetFrictionPairings(f)
+    m v dv/dd = -k d^n (1 + alpha v) separates, m v dv / (1 + alpha v) = -k d^n dd, and the right side
+    integrates to zero over the impact (d from 0 back to 0), so e solves
+    beta - ln(1 + beta) = -beta e - ln(1 - beta e) (Hunt and Crossley 1975, Trans. ASME J. Appl. Mech.
+    42; the rebound speed stays below 1 / alpha, so the force never reaches its clip at zero)."""
+    if beta <= 0.0:
+        return 1.0
+    lhs = beta - math.log1p(beta)
+    return brentq(lambda e: -beta * e - math.log1p(-beta * e) - lhs, 0.0, (1.0 - 1e-15) / beta, xtol=1e-14)
 
 
-def add_ground(mbs, gc, laws: ContactLaws, ground_mu: list[float], points: np.ndarray, triangles: np.ndarray,
-               friction: np.ndarray) -> int:
-    """The static ground mesh, one triangle set per friction value; returns the triangle count.
+@functools.lru_cache(maxsize=64)
+def hunt_crossley_alpha(restitution_at_speed: float, impact_speed_mps: float) -> float:
+    """The damping factor alpha [s/m] of a Hunt-Crossley contact that returns ``restitution_at_speed``
+    (0 < e <= 1) of an impact at ``impact_speed_mps``: beta = alpha v solves the relation of
+    :func:`hunt_crossley_restitution` for e."""
+    e = restitution_at_speed
+    if not 0.0 < e <= 1.0:
+        raise ValueError(f"coefficient of restitution {e} outside (0, 1]")
+    if e == 1.0:
+        return 0.0
+    beta = brentq(lambda b: b - math.log1p(b) + b * e + math.log1p(-b * e), 1e-12, (1.0 - 1e-15) / e, xtol=1e-14)
+    return beta / impact_speed_mps
 
-    ``points`` (N, 3) [m], ``triangles`` (M, 3) indices, ``friction`` (M,) each triangle's coefficient.
-    """
-    ground = mbs.AddObject(items.ObjectGround())
-    marker = mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=ground, localPosition=[0.0, 0.0, 0.0]))
-    count = 0
-    for g, mu in enumerate(ground_mu):
-        sel = triangles[friction == mu]
-        used = np.unique(sel)
-        remap = np.full(len(points), -1)
-        remap[used] = np.arange(len(used))
-        gc.AddTrianglesRigidBodyBased(
-            rigidBodyMarkerIndex=marker, contactStiffness=laws.ground_triangles_k, contactDamping=laws.ground_triangles_d,
-            frictionMaterialIndex=GROUND0 + g, pointList=points[used].tolist(), triangleList=remap[sel].tolist(),
-            staticTriangles=True)
-        count += len(sel)
-    return count
+
+def static_pad_load_n(spec: VehicleSpec) -> float:
+    """A pad's share of a road wheel's static load [N]: the weight over the wheels of both sides, over
+    the pads of the two shoes a dual wheel stands on (2 lanes x pads_per_lane each)."""
+    wheel_load = spec.total_mass_kg * 9.81 / (2 * spec.road_wheels.count)
+    return wheel_load / (2 * 2 * spec.track.pads_per_lane)
+
+
+def hertz_coefficient(tangent_stiffness_npm: float, load_n: float, exponent: float) -> float:
+    """K [N/m^n] of F = K d^n whose tangent stiffness dF/dd at ``load_n`` is ``tangent_stiffness_npm``:
+    d = n F / k there, K = F / d^n (n = 1: K = k)."""
+    depth = exponent * load_n / tangent_stiffness_npm
+    return load_n / depth ** exponent
+
+
+#: the explicit step holds a damper c on a mass m while h c / m stays below 2 (velocity Verlet, pure
+#: damping); the compiled path's damping coefficient of a pair, and its regularised friction's, stop
+#: growing at this h c / m of the lightest body share it acts on: a pad between a rim and the ground
+#: bears two of each, at most 1 in all (numerical, named in the report's assumptions; at 1 each a
+#: pad squeezed between the idler and a wall's edge chattered at half the step rate)
+DAMPING_STEP_LIMIT = 0.5
+
+
+@dataclass(frozen=True)
+class PairLaw:
+    """One pair's law in the compiled path: F = k d^n + min(alpha k d^n, c_max) d', clipped at zero;
+    friction mu(v) = mu exp(-decay v) (times the ground's own coefficient when ``ground_mu``). Units:
+    k [N/m^n], alpha [s/m], decay [s/m]; ``light_mass_kg`` the lightest body share the pair acts on
+    [kg], which sets c_max (:meth:`damping_cap_nspm`)."""
+
+    k: float
+    exponent: float
+    alpha: float
+    mu: float
+    decay_spm: float = 0.0
+    ground_mu: bool = False
+    light_mass_kg: float = math.inf
+
+    def damping_cap_nspm(self, step_s: float) -> float:
+        """c_max = DAMPING_STEP_LIMIT m / h [N s/m]: Hunt-Crossley's damping alpha F and the regularised
+        friction's mu F / v_reg grow with the load, and a pad squeezed by a wall strike (100s of kN)
+        would need more than the explicit step holds."""
+        return DAMPING_STEP_LIMIT * self.light_mass_kg / step_s
+
+
+def pair_laws(spec: VehicleSpec) -> dict[str, PairLaw]:
+    """The compiled path's law of every pair (see the module docstring): name -> :class:`PairLaw`."""
+    c, su = spec.contact, spec.suspension
+    v = c.restitution_impact_speed_mps
+
+    def alpha(e: float) -> float:
+        return hunt_crossley_alpha(e, v)
+
+    n_w, n_g = c.wheel_contact_exponent, c.ground_contact_exponent
+    k_wheel = hertz_coefficient(c.wheel_stiffness_npm, static_pad_load_n(spec), n_w)
+    steel_k = 2.0 * c.tooth_stiffness_npm  # a pin or tooth sphere on the (far stiffer) ground
+    m = linear_laws(spec).effective_mass_kg   # the lightest shares: a pad's, half a shoe, the stop's
+    pad, rim, pin = m["pad/ground"], m["pad/wheel"], m["pin/tooth"]
+    return {
+        "pad/ground": PairLaw(c.ground_stiffness_npm, n_g, alpha(c.ground_restitution), 1.0,
+                              c.ground_friction_decay_spm, True, pad),
+        "pad/wheel": PairLaw(k_wheel, n_w, alpha(c.wheel_restitution), c.wheel_friction, light_mass_kg=rim),
+        "horn/wheel": PairLaw(c.wheel_stiffness_npm, 1.0, alpha(c.wheel_restitution), c.horn_friction,
+                              light_mass_kg=rim),
+        "pin/tooth": PairLaw(c.tooth_stiffness_npm, 1.0, alpha(c.tooth_restitution), 0.0, light_mass_kg=pin),
+        "hull/ground": PairLaw(c.hull_stiffness_npm, 1.0, alpha(c.hull_restitution), c.hull_friction,
+                               light_mass_kg=m["hull/ground"]),
+        "bump stop": PairLaw(su.bump_stop_stiffness_npm, 1.0, alpha(su.bump_stop_restitution), 0.0,
+                             light_mass_kg=m["bump stop"]),
+        "horn/ground": PairLaw(c.ground_stiffness_npm, n_g, alpha(c.ground_restitution), 1.0,
+                               c.ground_friction_decay_spm, True, pad),
+        "pin/ground": PairLaw(steel_k, 1.0, alpha(c.tooth_restitution), 1.0, c.ground_friction_decay_spm, True, pin),
+        "tooth/ground": PairLaw(steel_k, 1.0, alpha(c.tooth_restitution), c.wheel_friction, light_mass_kg=pin),
+        "pad/pad": PairLaw(c.ground_stiffness_npm, 1.0, alpha(c.ground_restitution), 0.0, light_mass_kg=pad),
+    }

@@ -84,3 +84,29 @@ def test_steering_keeps_priority_at_the_power_limit(spec):
     assert (tl + tr) * omega == pytest.approx(d.engine_power_w, rel=1e-9)
     assert tl - tr == pytest.approx(tl0 - tr0, rel=1e-9)
     assert tl - tr > 0.0
+
+
+def test_the_idler_crank_pivots_behind_and_below_its_axle(spec, geo):
+    """The crank runs from its pivot up and forward to the idler axle at its angle: the track's pull
+    (rearward, down the front run) and an upward load on the idler both turn it against the tensioner."""
+    from study.vehicle.geometry import idler_crank, idler_pull_per_tension
+    crank = idler_crank(spec, geo)
+    a = np.radians(spec.idler.crank_angle_deg)
+    assert crank.pivot == pytest.approx([geo.idler_x - spec.idler.crank_length_m * np.cos(a),
+                                         spec.idler.z_m - spec.idler.crank_length_m * np.sin(a)])
+    pull = idler_pull_per_tension(spec, geo)
+    assert pull[0] < -1.5 and pull[1] < 0   # both runs leave rearward; the front run also pulls down
+    r = spec.idler.crank_length_m * crank.along
+    upward_load_moment = -r[0] * 1.0     # (r x F)_y for F = (0, 1): same sense as the track's pull
+    assert np.sign(upward_load_moment) == np.sign(crank.tension_torque_nm_per_n) == -1
+
+
+def test_the_static_tension_balances_the_crank(spec, geo):
+    """The design's moment balance about the pivot: the cylinder's preload times the crank length and the
+    idler's and crank's weights against the tension's moment (32.8 kN for the reference vehicle)."""
+    from study.vehicle.geometry import idler_crank, static_track_tension_n
+    crank, idl = idler_crank(spec, geo), spec.idler
+    tension = static_track_tension_n(spec, geo)
+    weight = 9.81 * crank.length_m * crank.along[0] * (idl.mass_kg + 0.5 * idl.crank_mass_kg)
+    assert idl.tensioner_preload_n * crank.length_m + weight + tension * crank.tension_torque_nm_per_n == pytest.approx(0.0, abs=1e-6)
+    assert 25e3 < tension < 40e3
