@@ -44,6 +44,10 @@ class Hull(StrictModel):
         ..., description="Principal moments of inertia about the hull CoM (roll x, pitch y, yaw z) [kg m^2].")
     length_m: float = Field(..., gt=0, le=MAX_DIMENSION_M,
                             description="Hull length, used for the belly/nose contact spheres [m].")
+    centre_x_m: float = Field(
+        0.0, ge=-MAX_DIMENSION_M, le=MAX_DIMENSION_M,
+        description="x of the middle of the hull's length in the hull frame [m]: the hull spans centre_x_m -+ "
+        "length_m / 2 (0: the centre of mass at mid-length).")
     width_m: float = Field(..., gt=0, le=MAX_DIMENSION_M, description="Hull width between the tracks' inner edges [m].")
     belly_z_m: float = Field(..., ge=-MAX_DIMENSION_M, le=MAX_DIMENSION_M,
                              description="Height of the hull bottom plate in the hull frame [m].")
@@ -52,7 +56,8 @@ class Hull(StrictModel):
     glacis_bottom_x_m: float = Field(
         ..., ge=-MAX_DIMENSION_M, le=MAX_DIMENSION_M,
         description="Where the belly ends and the sloped lower front plate (glacis) rises to the nose top at the "
-        "hull front, x in the hull frame [m]. Behind the idler, so the track, not the hull, meets a wall first.")
+        "hull front, x in the hull frame [m]. Behind the front idler or sprocket, so the track, not the hull, meets "
+        "a wall first.")
     contact_sphere_radius_m: float = Field(0.1, gt=0, le=MAX_DIMENSION_M,
                                            description="Radius of the hull/ground contact spheres [m].")
     contact_sphere_spacing_m: float = Field(0.5, gt=0, le=MAX_DIMENSION_M,
@@ -65,13 +70,20 @@ class Hull(StrictModel):
 
 
 class Suspension(StrictModel):
-    """Torsion-bar swing arms (trailing), one per road wheel, identical on all stations."""
+    """Torsion-bar swing arms (trailing), one per road wheel, identical on all stations but for the damper.
 
-    torsion_bar_diameter_m: float = Field(..., gt=0, le=MAX_DIMENSION_M,
-                                          description="Equivalent torsion bar diameter d [m].")
-    torsion_bar_length_m: float = Field(..., gt=0, le=MAX_DIMENSION_M,
-                                        description="Equivalent torsion bar length L [m].")
-    shear_modulus_pa: float = Field(..., gt=0, le=MAX_STIFFNESS, description="Shear modulus G of the bar steel [Pa].")
+    The bar's stiffness is given either by the bar (``torsion_bar_diameter_m``, ``torsion_bar_length_m`` and
+    ``shear_modulus_pa``) or directly (``torsion_bar_stiffness_nmprad``), not both."""
+
+    torsion_bar_diameter_m: float | None = Field(None, gt=0, le=MAX_DIMENSION_M,
+                                                 description="Equivalent torsion bar diameter d [m].")
+    torsion_bar_length_m: float | None = Field(None, gt=0, le=MAX_DIMENSION_M,
+                                               description="Equivalent torsion bar length L [m].")
+    shear_modulus_pa: float | None = Field(None, gt=0, le=MAX_STIFFNESS,
+                                           description="Shear modulus G of the bar steel [Pa].")
+    torsion_bar_stiffness_nmprad: float | None = Field(
+        None, gt=0, le=MAX_STIFFNESS,
+        description="Torsional stiffness of the bar at the arm pivot [N m/rad], instead of d, L and G.")
     arm_length_m: float = Field(..., gt=0, le=MAX_DIMENSION_M, description="Swing arm length, pivot to wheel axle [m].")
     arm_mass_kg: float = Field(..., gt=0, description="Swing arm mass [kg].")
     static_arm_angle_deg: float = Field(
@@ -82,7 +94,8 @@ class Suspension(StrictModel):
         description="Arm angle at which the bar is torque-free (initial installation angle), below horizontal [deg].")
     damper_nmsprad: list[float] = Field(
         ..., min_length=1,
-        description="Rotary damper coefficient per station, front to rear (one value: all) [N m s/rad].")
+        description="Rotary damper coefficient per station, front to rear (one value: all; 0: a station without "
+        "a damper) [N m s/rad].")
     design_travel_m: float = Field(..., gt=0, le=MAX_DIMENSION_M,
                                    description="Design dynamic travel of the wheel from static to the bump stop [m].")
     bump_stop_stiffness_npm: float = Field(
@@ -98,9 +111,25 @@ class Suspension(StrictModel):
         0.5, gt=0, le=1, description="Coefficient of restitution of the bump stop (elastomer) against the wheel and arm "
         "reduced to its lever [-] (study/vehicle/contact.py).")
 
+    @model_validator(mode="after")
+    def _check(self):
+        bar = (self.torsion_bar_diameter_m, self.torsion_bar_length_m, self.shear_modulus_pa)
+        given = self.torsion_bar_stiffness_nmprad is not None
+        if given and any(v is not None for v in bar):
+            raise ValueError("give either torsion_bar_stiffness_nmprad or the bar (torsion_bar_diameter_m, "
+                             "torsion_bar_length_m, shear_modulus_pa), not both")
+        if not given and any(v is None for v in bar):
+            raise ValueError("the torsion bar needs torsion_bar_diameter_m, torsion_bar_length_m and shear_modulus_pa "
+                             "(or torsion_bar_stiffness_nmprad instead of all three)")
+        if any(v < 0 for v in self.damper_nmsprad):
+            raise ValueError("damper_nmsprad values must be 0 or more")
+        return self
+
     @property
     def torsion_stiffness_nmprad(self) -> float:
-        """k = pi d^4 G / (32 L) [N m/rad] (paper, eq. of the torsion bar)."""
+        """The given stiffness, or k = pi d^4 G / (32 L) of the bar [N m/rad] (paper, eq. of the torsion bar)."""
+        if self.torsion_bar_stiffness_nmprad is not None:
+            return self.torsion_bar_stiffness_nmprad
         return math.pi * self.torsion_bar_diameter_m ** 4 * self.shear_modulus_pa / (32.0 * self.torsion_bar_length_m)
 
     def damper_at(self, station: int) -> float:
@@ -135,7 +164,8 @@ class RoadWheels(DualWheel):
 
 
 class Sprocket(StrictModel):
-    """Rear drive sprocket: a hub dual wheel carrying the shoes plus two rings of teeth."""
+    """Drive sprocket at one end of the track (front or rear, by its x against the idler's): a hub dual wheel
+    carrying the shoes plus two rings of teeth."""
 
     x_m: float = Field(..., ge=-MAX_DIMENSION_M, le=MAX_DIMENSION_M, description="Axle x in the hull frame [m].")
     z_m: float = Field(..., ge=-MAX_DIMENSION_M, le=MAX_DIMENSION_M, description="Axle height in the hull frame [m].")
@@ -153,7 +183,8 @@ class Sprocket(StrictModel):
 
 
 class Idler(DualWheel):
-    """Front idler on a preloaded, sliding tensioner (spring along the hull's x axis)."""
+    """Idler at the other end of the track from the sprocket, on a preloaded, sliding tensioner (spring along
+    the hull's x axis, pushing the idler away from the sprocket)."""
 
     x_m: float = Field(..., ge=-MAX_DIMENSION_M, le=MAX_DIMENSION_M,
                        description="Nominal axle x in the hull frame; the loop closure moves it forward/back [m].")
@@ -168,10 +199,18 @@ class Idler(DualWheel):
 
 
 class SupportRollers(DualWheel):
-    """Support (return) rollers under the top run of the track."""
+    """Support (return) rollers under the top run of the track (a vehicle without them leaves the block out)."""
 
-    x_m: list[float] = Field(..., description="Axle x positions in the hull frame, front to rear [m].")
+    x_m: list[float] = Field(..., description="Axle x positions in the hull frame, front to rear [m] (no rollers: "
+                             "leave the support_rollers block out).")
     z_m: float = Field(..., ge=-MAX_DIMENSION_M, le=MAX_DIMENSION_M, description="Axle height in the hull frame [m].")
+
+    @model_validator(mode="after")
+    def _check(self):
+        if not self.x_m:
+            raise ValueError("x_m lists no roller: for a vehicle without support rollers leave the support_rollers "
+                             "block out")
+        return self
 
 
 class Track(StrictModel):
@@ -308,7 +347,8 @@ class VehicleSpec(StrictModel):
     road_wheels: RoadWheels
     sprocket: Sprocket
     idler: Idler
-    support_rollers: SupportRollers
+    support_rollers: SupportRollers | None = Field(
+        None, description="Support rollers; left out (or null): none, the top run spans from sprocket to idler.")
     track: Track
     bushings: Bushings
     drive: Drive
@@ -323,9 +363,22 @@ class VehicleSpec(StrictModel):
         if not self.contact.wheel_stiffness_npm < self.contact.ground_stiffness_npm:
             raise ValueError("contact.wheel_stiffness_npm must be below ground_stiffness_npm (pad spheres are "
                              "shared: their own stiffness is the ground value, see study/vehicle/builder.py)")
-        if not self.idler.x_m > self.road_wheels.x_m[0] > self.road_wheels.x_m[-1] > self.sprocket.x_m:
-            raise ValueError("expected idler (front) > road wheels > sprocket (rear) in x")
+        front, rear = max(self.idler.x_m, self.sprocket.x_m), min(self.idler.x_m, self.sprocket.x_m)
+        if not front > self.road_wheels.x_m[0] > self.road_wheels.x_m[-1] > rear:
+            raise ValueError("expected the idler and the sprocket at the two ends of the track, the road wheels "
+                             f"between them in x: front {front} > road wheels {self.road_wheels.x_m[0]} .. "
+                             f"{self.road_wheels.x_m[-1]} > rear {rear}")
         return self
+
+    @property
+    def sprocket_in_front(self) -> bool:
+        """Whether the sprocket is the front end of the track (the idler then the rear one)."""
+        return self.sprocket.x_m > self.idler.x_m
+
+    @property
+    def roller_x_m(self) -> list[float]:
+        """Support roller axle x positions, front to rear [m]; empty without support rollers."""
+        return [] if self.support_rollers is None else list(self.support_rollers.x_m)
 
     @property
     def sprocket_pitch_radius_m(self) -> float:
@@ -337,7 +390,8 @@ class VehicleSpec(StrictModel):
         """Mass of both sides' wheels, arms, sprockets, idlers, rollers and tracks [kg]."""
         rw, s = self.road_wheels, self.suspension
         side = (rw.count * (rw.mass_kg + s.arm_mass_kg) + self.sprocket.mass_kg + self.idler.mass_kg
-                + len(self.support_rollers.x_m) * self.support_rollers.mass_kg + self.track.shoes * self.track.mass_kg)
+                + (0.0 if self.support_rollers is None else len(self.roller_x_m) * self.support_rollers.mass_kg)
+                + self.track.shoes * self.track.mass_kg)
         return 2.0 * side
 
     @property
@@ -348,5 +402,5 @@ class VehicleSpec(StrictModel):
     @property
     def body_count(self) -> int:
         """Rigid bodies of the model: hull + per side sprocket, idler, wheels, arms, rollers, shoes."""
-        side = 2 + 2 * self.road_wheels.count + len(self.support_rollers.x_m) + self.track.shoes
+        side = 2 + 2 * self.road_wheels.count + len(self.roller_x_m) + self.track.shoes
         return 1 + 2 * side

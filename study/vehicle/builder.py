@@ -1,8 +1,9 @@
 """Build the 3-D multibody tracked vehicle in Exudyn from a :class:`VehicleSpec` and a ground mesh.
 
-Model (per side, left y > 0, right mirrored): rear drive sprocket (hub rim + two rings of tall
-teeth), front idler on a preloaded tensioner, ``count`` dual road wheels on trailing swing arms
-(torsion bar + rotary damper + bump stop), support rollers and a closed chain of rigid shoes. Each
+Model (per side, left y > 0, right mirrored): the drive sprocket (hub rim + two rings of tall
+teeth) at one end of the track and the idler on a preloaded tensioner at the other (rear sprocket and
+front idler, or front sprocket and rear idler), ``count`` dual road wheels on trailing swing arms
+(torsion bar + rotary damper + bump stop), support rollers if any and a closed chain of rigid shoes. Each
 subsystem is built by its own module from its block of the vehicle file (:mod:`~study.vehicle.hull`,
 :mod:`~study.vehicle.sprocket`, :mod:`~study.vehicle.idler`, :mod:`~study.vehicle.suspension`,
 :mod:`~study.vehicle.rollers`, :mod:`~study.vehicle.track`) into one :class:`~study.vehicle.assembly.Assembly`;
@@ -13,7 +14,8 @@ bushing:
 - axle bearings (wheel/arm, roller/hull, sprocket/hull): stiff except about the axle (viscous);
 - arm pivots (arm/hull): the torsion bar k = pi d^4 G / (32 L) with its preload (offset = the
   installation angle) and the rotary damper about the pivot axis;
-- tensioner (idler/hull): stiff except along hull x, where a preloaded spring-damper acts.
+- tensioner (idler/hull): stiff except along hull x, where a spring-damper preloaded away from the
+  sprocket acts.
 
 Contact is one Exudyn ``GeneralContact`` whose laws, materials and ground mesh are
 :mod:`study.vehicle.contact`'s: shoe pad spheres on wheel rims (triangle meshes on the wheel bodies)

@@ -2,9 +2,9 @@
 
 Everything is planar in the hull's x-z plane (x forward, z up, origin at the hull CoM) for the
 design static position. The pin loop is the convex hull of the "pin circles" of the sprocket,
-idler, road wheels and support rollers; it is traversed forward along the bottom run, up round
-the idler, backward along the top run and down round the sprocket, so a shoe's local z axis
-(chord x pin axis) always points into the loop, towards the wheels.
+idler, road wheels and support rollers (if any); it is traversed forward along the bottom run, up
+round the front wheel (the idler or the sprocket), backward along the top run and down round the
+rear one, so a shoe's local z axis (chord x pin axis) always points into the loop, towards the wheels.
 """
 from __future__ import annotations
 
@@ -32,7 +32,8 @@ class SideGeometry:
     """One side's design geometry, hull frame, x-z plane [m].
 
     ``pins``: (N, 2) pin positions in loop order; ``idler_x``: idler axle x after loop closure;
-    ``wheels``: road wheel axles (6, 2); ``pivots``: arm pivots (6, 2); ``rollers``: (R, 2);
+    ``wheels``: road wheel axles (count, 2); ``pivots``: arm pivots (count, 2); ``rollers``: (R, 2), R = 0
+    without support rollers;
     ``sprocket``: (2,); ``hub_radius``: sprocket hub rim radius carrying the pads.
     """
 
@@ -83,8 +84,10 @@ def _circles(spec: VehicleSpec, idler_x: float) -> list[Circle]:
     c = [Circle(spec.sprocket.x_m, spec.sprocket.z_m, spec.sprocket_pitch_radius_m),
          Circle(idler_x, spec.idler.z_m, wrap_radius(spec.idler.radius_m, t.pad_radius_m, p))]
     c += [Circle(x, spec.road_wheels.z_m, spec.road_wheels.radius_m + t.pad_radius_m) for x in spec.road_wheels.x_m]
-    r = wrap_radius(spec.support_rollers.radius_m, t.pad_radius_m, p)
-    c += [Circle(x, spec.support_rollers.z_m, r) for x in spec.support_rollers.x_m]
+    ro = spec.support_rollers
+    if ro is not None:
+        r = wrap_radius(ro.radius_m, t.pad_radius_m, p)
+        c += [Circle(x, ro.z_m, r) for x in ro.x_m]
     return c
 
 
@@ -141,12 +144,13 @@ def side_geometry(spec: VehicleSpec) -> SideGeometry:
                          f"within +-0.5 m of x = {x0} m")
     idler_x = brentq(residual, lo, hi, xtol=1e-7)
     pins, _ = place_pins(belt_path(_circles(spec, idler_x)), t.pitch_m, t.shoes)
-    rw = spec.road_wheels
+    rw, ro = spec.road_wheels, spec.support_rollers
+    rollers = np.empty((0, 2)) if ro is None else np.column_stack([ro.x_m, np.full(len(ro.x_m), ro.z_m)])
     return SideGeometry(
         pins=pins, idler_x=idler_x,
         wheels=np.column_stack([rw.x_m, np.full(rw.count, rw.z_m)]),
         pivots=arm_pivots(spec),
-        rollers=np.column_stack([spec.support_rollers.x_m, np.full(len(spec.support_rollers.x_m), spec.support_rollers.z_m)]),
+        rollers=rollers,
         sprocket=np.array([spec.sprocket.x_m, spec.sprocket.z_m]),
         hub_radius=hub_radius(spec))
 
@@ -170,7 +174,7 @@ def vehicle_com_x(spec: VehicleSpec, geo: SideGeometry) -> float:
     side = ([(rw.mass_kg, xw) for xw in geo.wheels[:, 0]]
             + [(s.arm_mass_kg, 0.5 * (xw + xp)) for xw, xp in zip(geo.wheels[:, 0], geo.pivots[:, 0])]
             + [(spec.sprocket.mass_kg, geo.sprocket[0]), (spec.idler.mass_kg, geo.idler_x)]
-            + [(spec.support_rollers.mass_kg, xr) for xr in geo.rollers[:, 0]]
+            + [(spec.support_rollers.mass_kg, xr) for xr in geo.rollers[:, 0]]  # none without rollers
             + [(spec.track.mass_kg, xc) for xc in centres[:, 0]])
     for mi, xi in side:
         m.append(2 * mi)
@@ -187,16 +191,16 @@ def static_trench_width(spec: VehicleSpec, geo: SideGeometry) -> float:
 
 def hull_contact_spheres(hull: Hull) -> np.ndarray:
     """Centres of the hull's contact spheres in the hull frame, (N, 3) [m] (radius
-    ``hull.contact_sphere_radius_m``): a grid under the belly from the rear to the glacis foot, then a
-    sloped row per lateral position up the lower glacis to the nose top at the hull front (spacing
-    ``glacis_sphere_spacing_m`` there)."""
+    ``hull.contact_sphere_radius_m``): a grid under the belly from the rear (``centre_x_m - length_m / 2``)
+    to the glacis foot, then a sloped row per lateral position up the lower glacis to the nose top at the
+    hull front (``centre_x_m + length_m / 2``; spacing ``glacis_sphere_spacing_m`` there)."""
     r = hull.contact_sphere_radius_m
     half = 0.5 * hull.width_m - r
     ys = np.linspace(-half, half, max(2, int(round(2 * half / hull.contact_sphere_spacing_m)) + 1))
-    x_rear, x_glacis = -0.5 * hull.length_m + r, hull.glacis_bottom_x_m
+    x_rear, x_glacis = hull.centre_x_m - 0.5 * hull.length_m + r, hull.glacis_bottom_x_m
     xs = np.linspace(x_rear, x_glacis, max(2, int(round((x_glacis - x_rear) / hull.contact_sphere_spacing_m)) + 1))
     start = np.array([x_glacis, hull.belly_z_m + r])
-    end = np.array([0.5 * hull.length_m - r, hull.nose_top_z_m])
+    end = np.array([hull.centre_x_m + 0.5 * hull.length_m - r, hull.nose_top_z_m])
     glacis_spacing = hull.glacis_sphere_spacing_m or hull.contact_sphere_spacing_m
     count = max(2, int(round(np.linalg.norm(end - start) / glacis_spacing)) + 1)
     section = [(x, hull.belly_z_m + r) for x in xs] + [tuple(p) for p in np.linspace(start, end, count)[1:]]

@@ -1,4 +1,5 @@
-"""The rear drive sprocket: a hub rim under the shoe pads and two rings of teeth engaging the pin ends."""
+"""The drive sprocket (front or rear): a hub rim under the shoe pads (the idler's discs and gap) and two rings
+of teeth engaging the pin ends."""
 from __future__ import annotations
 
 import math

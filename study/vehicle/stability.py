@@ -48,8 +48,6 @@ def step_limits(spec: VehicleSpec, h: float, arm_tilt_inertia_scale: float = 1.0
     wheel_load = spec.total_mass_kg * 9.81 / (2 * rw.count)
     pads_per_shoe = 2 * t.pads_per_lane
     pads_under_wheel = 2 * pads_per_shoe  # a dual wheel stands on about two shoes
-    ro = spec.support_rollers
-    roller_tilt = disc_inertia(ro.mass_kg, ro.radius_m, dual_width(ro))[0]
     out = {
         "pin translation (chain, 2 sqrt(k/m))": 2 * math.sqrt(t.pin_stiffness_npm / t.mass_kg),
         "shoe pitch (pins at +-p/2)": 2 * math.sqrt(2 * t.pin_stiffness_npm * (0.5 * t.pitch_m) ** 2 / t.inertia_kgm2[1]),
@@ -59,7 +57,6 @@ def step_limits(spec: VehicleSpec, h: float, arm_tilt_inertia_scale: float = 1.0
         "arm rocking (bearings at the diagonal lever)": math.sqrt(2 * (b.translational_stiffness_npm * diagonal ** 2
                                                                        + b.tilt_stiffness_nmprad) / ix_arm),
         "arm translation": math.sqrt(2 * b.translational_stiffness_npm / s.arm_mass_kg),
-        "support roller tilt bushing": math.sqrt(b.tilt_stiffness_nmprad / roller_tilt),
         "pad contact, shoe between rim and ground": math.sqrt(
             pads_per_shoe * (c.ground_stiffness_npm + c.wheel_stiffness_npm) / t.mass_kg),
         "shoe on ground between pins": math.sqrt((4 * t.pin_stiffness_npm + pads_per_shoe * c.ground_stiffness_npm)
@@ -72,7 +69,11 @@ def step_limits(spec: VehicleSpec, h: float, arm_tilt_inertia_scale: float = 1.0
     # a pad under a road wheel: its load share on its share of the shoe's mass, ground friction 0.9
     limits["friction regularisation (h mu F_N / (v_reg m))"] = (
         h * 0.9 * wheel_load / pads_under_wheel / (friction_regularisation_mps * t.mass_kg / pads_per_shoe))
-    limits["support roller tilt damping (h d / I)"] = h * b.tilt_damping_nmsprad / roller_tilt
+    ro = spec.support_rollers
+    if ro is not None:
+        roller_tilt = disc_inertia(ro.mass_kg, ro.radius_m, dual_width(ro))[0]
+        limits["support roller tilt bushing"] = h * math.sqrt(b.tilt_stiffness_nmprad / roller_tilt)
+        limits["support roller tilt damping (h d / I)"] = h * b.tilt_damping_nmsprad / roller_tilt
     return dict(sorted(limits.items(), key=lambda kv: -kv[1]))
 
 
