@@ -29,13 +29,13 @@ import time
 import numpy as np
 
 from study import MODEL_VERSION
-from study.channels import CHANNELS, Sample, read
+from study.channels import ChannelTable, Sample
 from study.crossing import hull_outline_xz
 from study.results import RunResult
 from study.run_checks import CheckState, RunContext, drive_checks, first_stop, settle_checks
 from study.run_end import ObstacleWatch
 
-__all__ = ["CHANNELS", "PAVEMENT_MARGIN_M", "simulate"]
+__all__ = ["PAVEMENT_MARGIN_M", "simulate"]
 
 _LOG = logging.getLogger(__name__)
 
@@ -88,6 +88,7 @@ class _Run:
         self.x0 = self.y0 = self.yaw0 = 0.0  # start of driving (world x, y, yaw of the hull), set when driving starts
         self.t_drive = 0.0
         self.rows: list[list[float]] = []
+        self.channels = ChannelTable(scenario.vehicle.road_wheels.count)
         self.model = self.probe = self.ctrl = self.terrain = self.ground_mesh = self.ctx = self.drive_torques = None
         self.bar, self.static = _Progress(), None
         self.watch: ObstacleWatch | None = None
@@ -175,8 +176,8 @@ class _Run:
             if stop is not None:
                 raise _Stop(stop.outcome, stop.reason)
         if driving and (self.step - 1) % self.sample_every == 0:
-            self.rows.append(read(Sample(self.t_drive, pos, vel, rot, roll, pitch, speed, omegas, (tl, tr),
-                                         self.x0, self.y0, p, self.model)))
+            self.rows.append(self.channels.read(Sample(self.t_drive, pos, vel, rot, roll, pitch, speed, omegas,
+                                                       (tl, tr), self.x0, self.y0, p, self.model)))
         self.bar.advance(ts)
 
     def close(self) -> None:
@@ -291,7 +292,7 @@ def _result(run: _Run, wall: float) -> RunResult:
     ts = {}
     if run.rows:
         data = np.asarray(run.rows, float)
-        ts = {name: data[:, i].copy() for i, name in enumerate(CHANNELS)}
+        ts = {name: data[:, i].copy() for i, name in enumerate(run.channels.names)}
     sc, sol = run.sc, run.sc.solver
     sim = float(run.stats["simulated_time_s"])
     integrated = sim - (float(sc.settle_s) if run.settle_reused else 0.0)

@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 from ruamel.yaml import YAML
 
+from study.channels import ChannelTable
 from study.config.scenario import RunScenario
-from study.simulate import CHANNELS, simulate
+from study.simulate import simulate
 
 REFERENCE = Path(__file__).resolve().parents[2] / "scenarios" / "vehicles" / "reference.yaml"
 
@@ -48,7 +49,7 @@ def test_summary_contract(settled):
                 "real_time_factor", "outcome", "reason", "model_version", "settle_s"):
         assert key in s
     assert s["bodies"] >= 220
-    assert set(settled.timeseries) == set(CHANNELS)
+    assert list(settled.timeseries) == ChannelTable(6).names
 
 
 def test_short_drive_holds_speed():
@@ -124,7 +125,7 @@ def test_settled_state_reuse(tmp_path):
     assert fresh.outcome == reused.outcome == "completed"
     assert not fresh.summary["settle_reused"] and reused.summary["settle_reused"]
     assert len(stored) == 1 and list(tmp_path.glob("*.npz")) == stored
-    for name in CHANNELS:
+    for name in ChannelTable(6).names:
         np.testing.assert_array_equal(reused.timeseries[name], fresh.timeseries[name], err_msg=name)
     assert reused.summary["static"] == fresh.summary["static"]
     assert reused.summary["simulated_time_s"] == pytest.approx(fresh.summary["simulated_time_s"])
