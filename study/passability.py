@@ -9,9 +9,12 @@ Formulas (each a named entry of a registry, so a better-sourced one can replace 
   track's outer ends instead of the axles, B = min(l_s + r_s, l_i + r_i) - r_w, with r_s, r_i the
   pin-line radii at the sprocket and idler and r_w the road-wheel radius (the last wheel must still
   roll onto the far edge). Labelled as a stand-in wherever it is shown.
-- ``wall_stage1`` [derived]: the first stage, the idler climbing the wall edge by the track's
-  friction. The edge touches the track on the idler's wrap at an angle theta above the idler axle
-  (height H = h_i + R_i sin theta, horizontally l_c = l_i + R_i cos theta ahead of the CoM) and,
+- ``wall_stage1`` [derived]: the first stage, the front wheel of the track (the idler, or the
+  sprocket of a front-drive vehicle) climbing the wall edge by the track's friction. The edge
+  touches the track on the front wheel's wrap at an angle theta above its axle (height
+  H = h_i + R_i sin theta, horizontally l_c = l_i + R_i cos theta ahead of the CoM; h_i, R_i, l_i
+  that wheel's axle height, the track's outer radius over it and its axle's distance ahead of the
+  CoM) and,
   with the track sliding down the edge, pushes on it with N (-cos theta - mu sin theta,
   mu cos theta - sin theta). Quasi-static, the vehicle a rigid body pivoting on its rearmost road
   wheel (l_r behind the CoM) whose traction is at most mu times its load, the front is lifted while
@@ -26,7 +29,8 @@ Formulas (each a named entry of a registry, so a better-sourced one can replace 
   with model 0.2.0 a 0.975 m wall passed against H1max 0.967 m).
 - ``wall_stage2`` [reconstructed, standards.md 5]: at trim angle a, with the hull resting on the
   wall edge, H2 = (l - (h_g + r) tan a) sin a + r (1 - cos a); l the horizontal distance CoM to
-  sprocket axle, h_g the CoM height above the sprocket axle, r the sprocket radius.
+  sprocket axle, h_g the CoM height above the sprocket axle, r the sprocket radius; the rear wheel
+  of the track: for a vehicle with a rear idler, the idler axle and its pin-circle radius.
 
 The climbable wall is the smaller of the two stages' heights; simulations check both (see
 :func:`verify_limit`).
@@ -41,7 +45,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from study.config.vehicle import VehicleSpec
-from study.vehicle.geometry import ground_clearance_height, shoe_frames, side_geometry, vehicle_com_x
+from study.vehicle.geometry import ground_clearance_height, shoe_frames, side_geometry, vehicle_com_x, wrap_radius
 
 #: Trim angle of the wall's second stage [deg] (the paper's 30 deg).
 WALL_TRIM_ANGLE_DEG = 30.0
@@ -51,15 +55,17 @@ FORMULA_TEXT = {
     "kuhner": "B = min(l_s + r_s, l_i + r_i) - r_w (stand-in for Kuhner's lost empirical formula) [derived]",
     "wall_stage1": "H1 = h_i + R_i sin(theta), theta the largest angle with mu (mu cos theta - sin theta) l_c >= "
                    "(cos theta + mu sin theta) (l_r - mu H1): the edge's friction lifts the front, the rearmost "
-                   "road wheel's traction holds it, quasi-static [derived]",
+                   "road wheel's traction holds it, quasi-static; i the front wheel (idler or sprocket) [derived]",
     "wall_stage1_bound": "H1max = h_i + R_i sin(atan(mu)): above it the edge cannot lift the track at all [derived]",
-    "wall_stage2": "H2 = (l - (h_g + r) tan a) sin a + r (1 - cos a), a = 30 deg [reconstructed]",
+    "wall_stage2": "H2 = (l - (h_g + r) tan a) sin a + r (1 - cos a), a = 30 deg; l, h_g, r of the rear wheel "
+                   "(sprocket or idler) [reconstructed]",
 }
 
 
 @dataclass(frozen=True)
 class VehicleDimensions:
-    """The dimensions the formulas use, in the design static position on level ground [m]."""
+    """The dimensions the formulas use, in the design static position on level ground [m]; ``front_wheel``
+    names the wheel at the front of the track, ``"idler"`` or ``"sprocket"`` (the other is at the rear)."""
 
     com_to_sprocket_m: float
     com_to_idler_m: float
@@ -73,6 +79,22 @@ class VehicleDimensions:
     track_pitch_m: float
     ground_friction: float
     total_mass_kg: float
+    front_wheel: str
+    sprocket_outer_radius_m: float
+    idler_pin_radius_m: float
+
+    def front(self) -> tuple[float, float, float]:
+        """The front wheel of the track: (its axle ahead of the CoM, its axle height, the track's outer radius
+        over it) [m]."""
+        if self.front_wheel == "sprocket":
+            return self.com_to_sprocket_m, self.sprocket_axle_height_m, self.sprocket_outer_radius_m
+        return self.com_to_idler_m, self.idler_axle_height_m, self.idler_outer_radius_m
+
+    def rear(self) -> tuple[float, float, float]:
+        """The rear wheel of the track: (its axle behind the CoM, its axle height, its pin-circle radius) [m]."""
+        if self.front_wheel == "sprocket":
+            return self.com_to_idler_m, self.idler_axle_height_m, self.idler_pin_radius_m
+        return self.com_to_sprocket_m, self.sprocket_axle_height_m, self.sprocket_pitch_radius_m
 
 
 def vehicle_dimensions(spec: VehicleSpec, ground_friction: float = 0.9) -> VehicleDimensions:
@@ -95,6 +117,9 @@ def vehicle_dimensions(spec: VehicleSpec, ground_friction: float = 0.9) -> Vehic
         track_pitch_m=t.pitch_m,
         ground_friction=ground_friction,
         total_mass_kg=spec.total_mass_kg,
+        front_wheel="sprocket" if spec.sprocket_in_front else "idler",
+        sprocket_outer_radius_m=spec.sprocket_pitch_radius_m + t.pad_radius_m,
+        idler_pin_radius_m=wrap_radius(spec.idler.radius_m, t.pad_radius_m, t.pitch_m),
     )
 
 
@@ -111,11 +136,12 @@ def kuhner_m(d: VehicleDimensions) -> float:
 
 def wall_stage1_m(d: VehicleDimensions) -> float:
     """Highest wall the first stage climbs quasi-statically [m] (derived, see the module docstring)."""
-    mu, r = d.ground_friction, d.idler_outer_radius_m
+    mu = d.ground_friction
+    com_to_front, axle_height, r = d.front()
 
     def lift_margin(theta):  # >= 0 while the edge's push lifts the front on the rear wheel's traction
-        height = d.idler_axle_height_m + r * math.sin(theta)
-        reach = d.com_to_idler_m + r * math.cos(theta)
+        height = axle_height + r * math.sin(theta)
+        reach = com_to_front + r * math.cos(theta)
         up, back = mu * math.cos(theta) - math.sin(theta), math.cos(theta) + mu * math.sin(theta)
         return mu * up * reach - back * (d.com_to_rear_wheel_m - mu * height)
 
@@ -124,20 +150,22 @@ def wall_stage1_m(d: VehicleDimensions) -> float:
         theta = bound
     else:
         theta = brentq(lift_margin, bound - 0.5 * math.pi + 1e-9, bound, xtol=1e-12)
-    return d.idler_axle_height_m + r * math.sin(theta)
+    return axle_height + r * math.sin(theta)
 
 
 def wall_stage1_bound_m(d: VehicleDimensions) -> float:
     """Height above which the wall edge cannot lift the track at all [m] (derived)."""
-    return d.idler_axle_height_m + d.idler_outer_radius_m * math.sin(math.atan(d.ground_friction))
+    _, axle_height, r = d.front()
+    return axle_height + r * math.sin(math.atan(d.ground_friction))
 
 
 def wall_stage2_m(d: VehicleDimensions, trim_angle_deg: float = WALL_TRIM_ANGLE_DEG) -> float:
-    """Highest wall of the second stage at the given trim angle [m] (reconstructed)."""
+    """Highest wall of the second stage at the given trim angle [m] (reconstructed; the rear wheel of the
+    track, sprocket or idler)."""
     a = math.radians(trim_angle_deg)
-    r = d.sprocket_pitch_radius_m
-    h_g = d.com_height_m - d.sprocket_axle_height_m
-    return (d.com_to_sprocket_m - (h_g + r) * math.tan(a)) * math.sin(a) + r * (1.0 - math.cos(a))
+    com_to_rear, axle_height, r = d.rear()
+    h_g = d.com_height_m - axle_height
+    return (com_to_rear - (h_g + r) * math.tan(a)) * math.sin(a) + r * (1.0 - math.cos(a))
 
 
 TRENCH_FORMULAS: dict[str, Callable[[VehicleDimensions], float]] = {
@@ -200,7 +228,7 @@ def _vehicle_com_z(spec: VehicleSpec, geo) -> float:
              + [(rw.mass_kg, z) for z in geo.wheels[:, 1]]
              + [(s.arm_mass_kg, 0.5 * (zw + zp)) for zw, zp in zip(geo.wheels[:, 1], geo.pivots[:, 1])]
              + [(spec.sprocket.mass_kg, geo.sprocket[1]), (spec.idler.mass_kg, spec.idler.z_m)]
-             + [(spec.support_rollers.mass_kg, z) for z in geo.rollers[:, 1]]
+             + [(spec.support_rollers.mass_kg, z) for z in geo.rollers[:, 1]]  # none without rollers
              + [(spec.track.mass_kg, z) for z in centres[:, 1]])
     m = np.array([p[0] for p in parts])
     z = np.array([p[1] for p in parts])

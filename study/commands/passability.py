@@ -90,7 +90,8 @@ def _print_table(result: dict) -> None:
     v = result["vehicle"]
     print(f"vehicle {v['name']}: {v['total_mass_kg'] / 1000:.1f} t")
     print(f"  CoM to sprocket axle {v['com_to_sprocket_m']:.3f} m, to idler axle {v['com_to_idler_m']:.3f} m, "
-          f"CoM height {v['com_height_m']:.3f} m, idler axle height {v['idler_axle_height_m']:.3f} m")
+          f"CoM height {v['com_height_m']:.3f} m, idler axle height {v['idler_axle_height_m']:.3f} m, "
+          f"sprocket axle height {v['sprocket_axle_height_m']:.3f} m; {v['front_wheel']} in front")
     t, w = result["trench"], result["wall"]
     print(f"trench: static method {t['static_method_m']:.2f} m, Kuhner stand-in {t['kuhner_m']:.2f} m"
           + (f", simulated {t['simulated_limit_m']:.2f} m" if t["simulated_limit_m"] is not None else ""))

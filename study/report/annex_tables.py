@@ -20,7 +20,7 @@ PASSABILITY_LABELS = {
     ("trench", "static_method_m"): "Trench width, static method (min. CoM-to-axle distance)",
     ("trench", "kuhner_m"): "Trench width, Kuhner's empirical formula",
     ("trench", "simulated_limit_m"): "Trench width, largest passed in simulation",
-    ("wall", "stage1_m"): "Wall height, first stage (track friction lifts the idler, quasi-static)",
+    ("wall", "stage1_m"): "Wall height, first stage (track friction lifts the front wheel, quasi-static)",
     ("wall", "stage1_bound_m"): "Wall height, first stage bound (no lift above it)",
     ("wall", "stage2_m"): "Wall height, second stage (trim angle)",
     ("wall", "simulated_limit_m"): "Wall height, largest passed in simulation",
@@ -54,8 +54,8 @@ BUILT_IN_ASSUMPTIONS = (
      "the edge's friction mu; momentum and suspension left out, so a crossing at speed may exceed H1; above "
      "the bound only momentum and the pads' give can carry the idler"),
     ("Wall second-stage formula", "H = (l - (h_g + r) tan a) sin a + r (1 - cos a)", "reconstructed",
-     "l: CoM to sprocket axle horizontally, h_g: CoM above the sprocket axle, r: sprocket radius, "
-     "a: trim angle; the paper's formula (22) is lost"),
+     "l: CoM to sprocket axle horizontally, h_g: CoM above the sprocket axle, r: sprocket radius (with a rear "
+     "idler: its axle and pin-circle radius), a: trim angle; the paper's formula (22) is lost"),
     ("Driver at the power limit", "the speed controller keeps the left/right torque difference of its yaw "
      "and lane correction and lowers the common torque when the engine power is reached (steering "
      "priority): a power-limited run loses speed, not its line", "assumed",
@@ -127,8 +127,12 @@ def passability_tables(data: StudyData) -> list[Table]:
 
 
 def wall_formula_table(data: StudyData, dims: dict, p: dict) -> Table | None:
-    """Table 8 as in the paper: the parameters of the wall's second-stage formula and its result."""
-    needed = ("com_height_m", "sprocket_axle_height_m", "com_to_sprocket_m", "sprocket_pitch_radius_m")
+    """Table 8 as in the paper: the parameters of the wall's second-stage formula and its result; the rear
+    wheel of the track is the sprocket, or the idler of a vehicle with a front sprocket."""
+    rear = "idler" if (p.get("vehicle") or {}).get("front_wheel") == "sprocket" else "sprocket"
+    radius_key, radius_label = (("idler_pin_radius_m", "Idler radius (pin circle)") if rear == "idler"
+                                else ("sprocket_pitch_radius_m", "Sprocket radius (pitch circle)"))
+    needed = ("com_height_m", f"{rear}_axle_height_m", f"com_to_{rear}_m", radius_key)
     if not all(k in dims for k in needed):
         return None
     cols = [text_column("symbol", "Symbol"), text_column("quantity", "Quantity"), text_column("unit", "Unit"),
@@ -139,10 +143,10 @@ def wall_formula_table(data: StudyData, dims: dict, p: dict) -> Table | None:
                study=data.name)
     stage2 = (p.get("wall") or {}).get("stage2_m")
     for symbol, label, unit, value, paper in (
-            ("h_g", "Height of the CoM above the sprocket axle", "m", dims["com_height_m"] - dims["sprocket_axle_height_m"],
+            ("h_g", f"Height of the CoM above the {rear} axle", "m", dims["com_height_m"] - dims[f"{rear}_axle_height_m"],
              None),
-            ("l", "CoM to sprocket axle, horizontal (vehicle on flat ground)", "m", dims["com_to_sprocket_m"], None),
-            ("r", "Sprocket radius (pitch circle)", "m", dims["sprocket_pitch_radius_m"], None),
+            ("l", f"CoM to {rear} axle, horizontal (vehicle on flat ground)", "m", dims[f"com_to_{rear}_m"], None),
+            ("r", radius_label, "m", dims[radius_key], None),
             ("h", "Height of the CoM above the ground (vehicle level)", "m", dims["com_height_m"], None),
             ("a", "Trim angle", "°", 30.0, 30.0),
             ("H", "Highest wall of the second stage", "m", stage2, 1.09)):
