@@ -84,14 +84,19 @@ class Probe:
 
     def static_state(self) -> dict:
         """Equilibrium figures (JSON-able): road-wheel loads [N] (left, right; front first), their sum
-        and the total ground reaction over the vehicle weight [-], arm angles below horizontal [deg],
-        hull CoM height [m] and pitch [rad]."""
+        and the total ground reaction over the vehicle weight [-], the vertical contact force on every
+        body but the shoes over those bodies' weight [-] (1 at rest whatever the track's tension, which
+        adds to the road-wheel loads where the track bends round the end wheels), arm angles below
+        horizontal [deg], hull CoM height [m] and pitch [rad]."""
         m = self.m
         pos, _, rot, _ = self.hull()
         loads = self.wheel_loads()
         f = m.contact.GetSystemODE2RhsContactForces(copy=False)
         weight = m.spec.total_mass_kg * GRAVITY_MPS2
         ground = sum(f[b.ode2 + 2] for b in m.bodies)
+        shoes = {b.body for side in m.sides for b in side.shoes}
+        off_track = [b for b in m.bodies if b.body not in shoes]
+        off_track_contact = sum(f[b.ode2 + 2] for b in off_track) / (sum(b.mass_kg for b in off_track) * GRAVITY_MPS2)
         angles = []
         for side in m.sides:
             row = []
@@ -100,7 +105,8 @@ class Probe:
                 row.append(math.degrees(math.atan2(zp - d[2], xp - d[0])))
             angles.append(row)
         return {"wheel_loads_n": loads.tolist(), "wheel_load_sum_over_weight": float(loads.sum() / weight),
-                "ground_reaction_over_weight": float(ground / weight), "arm_angles_deg": angles,
+                "ground_reaction_over_weight": float(ground / weight),
+                "off_track_contact_over_weight": float(off_track_contact), "arm_angles_deg": angles,
                 "hull_height_m": float(pos[2]), "pitch_rad": self.angles(rot)[1], "weight_n": weight}
 
     def shoe_positions(self) -> np.ndarray:
