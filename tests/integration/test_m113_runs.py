@@ -1,0 +1,47 @@
+"""Real runs of the M113 (scenarios/vehicles/m113.yaml, 151 bodies): its static equilibrium after settling.
+
+Slow: the M113 built from Chrono's data settles slower than the reference vehicle (its torsion preload
+lowers every wheel about 10 deg below the design angle against the tensioned track, and the hull bounce
+decays by about 0.6 a cycle of 0.4 s), so the settle is SETTLE_S long."""
+from pathlib import Path
+
+import numpy as np
+import pytest
+from ruamel.yaml import YAML
+
+from study.channels import ChannelTable
+from study.config.scenario import RunScenario
+from study.simulate import simulate
+
+M113 = Path(__file__).resolve().parents[2] / "scenarios" / "vehicles" / "m113.yaml"
+#: settling time [s] after which the ground reaction stays within 2 % of the weight (measured on model
+#: 0.5.0: 0.979-1.023 from 3.3 s on, 0.985 at 4.0 s; 0.87 at 1 s, the settling hull still bouncing)
+SETTLE_S = 4.0
+
+
+@pytest.fixture(scope="module")
+def settled():
+    doc = YAML(typ="safe").load(M113.read_text())
+    sc = RunScenario.model_validate(dict(vehicle=doc, terrain={"type": "flat", "length_m": 60.0}, speed_kmh=1.0,
+                                         duration_s=0.01, settle_s=SETTLE_S))
+    return sc.vehicle, simulate(sc)
+
+
+@pytest.mark.slow
+def test_static_loads_balance_the_weight(settled):
+    """The ground carries the weight within 2 % (the hull's bounce left after settling), and the track
+    carries every other body's weight within 4 % (its contact forces on the sprocket teeth and the idler
+    under some 100 kN of tension jitter by +-3 % from 3.5 s to 5 s, measured); the road-wheel loads add the
+    track's tension where it bends round the end wheels, so they sum to more than the weight (about 1.6
+    times), the front wheel's most."""
+    spec, run = settled
+    assert run.outcome == "completed", run.reason
+    st = run.summary["static"]
+    assert run.summary["bodies"] == 151 and run.summary["coordinates"] == 906
+    assert st["ground_reaction_over_weight"] == pytest.approx(1.0, abs=0.02)
+    assert st["off_track_contact_over_weight"] == pytest.approx(1.0, abs=0.04)
+    loads = np.asarray(st["wheel_loads_n"])
+    assert loads.shape == (2, 5) and np.all(loads > 0)
+    np.testing.assert_allclose(loads[0], loads[1], rtol=1e-6)  # the right side mirrors the left
+    assert st["wheel_load_sum_over_weight"] > 1.0 and loads[0, 0] == loads[0].max()
+    assert list(run.timeseries) == ChannelTable(5).names
