@@ -11,7 +11,8 @@ terrain:
   friction_static: 0.8           # Chrono's shoe pad (mu 0.8) on its cross-check ground (mu 0.9): the smaller
 speed_kmh: 36.0
 duration_s: 10.0
-settle_s: 3.0                    # the M113 settles slower than the reference vehicle: Chrono's torsion preload lowers
-                                 # every wheel about 10 deg below its design angle against a tensioned track, and the
-                                 # hull bounce decays by about 0.6 per 0.4 s cycle (ground reaction within 4 % at 3 s)
+settle_s: 4.0                    # the M113 settles slower than the reference vehicle: Chrono's torsion preload lowers
+                                 # every wheel 7-16 deg below its design angle against the tensioned track, and the
+                                 # hull's bounce decays by about 0.6 a 0.4 s cycle (ground reaction 0.87 of the weight
+                                 # at 1 s, 1.021 at 3 s, within 1.5 % from 3.8 s on)
 sample_rate_hz: 500.0

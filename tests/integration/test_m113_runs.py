@@ -15,15 +15,17 @@ from study.simulate import simulate
 
 M113 = Path(__file__).resolve().parents[2] / "scenarios" / "vehicles" / "m113.yaml"
 #: settling time [s] after which the ground reaction stays within 2 % of the weight (measured on model
-#: 0.5.0: 0.979-1.023 from 3.3 s on, 0.985 at 4.0 s; 0.87 at 1 s, the settling hull still bouncing)
+#: 0.5.0, ground friction 0.9: 0.979-1.023 from 3.3 s on, within 1.5 % from 3.8 s; 0.87 at 1 s, the
+#: settling hull still bouncing)
 SETTLE_S = 4.0
 
 
 @pytest.fixture(scope="module")
 def settled():
     doc = YAML(typ="safe").load(M113.read_text())
-    sc = RunScenario.model_validate(dict(vehicle=doc, terrain={"type": "flat", "length_m": 60.0}, speed_kmh=1.0,
-                                         duration_s=0.01, settle_s=SETTLE_S))
+    terrain = {"type": "flat", "length_m": 60.0, "friction_static": 0.8}  # as scenarios/m113/flat_36kmh.yaml
+    sc = RunScenario.model_validate(dict(vehicle=doc, terrain=terrain, speed_kmh=1.0, duration_s=0.01,
+                                         settle_s=SETTLE_S))
     return sc.vehicle, simulate(sc)
 
 
