@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from ruamel.yaml import YAML
 
-from study.channels import ChannelTable
+from study.shared.channels import ChannelTable
 from study.config.scenario import RunScenario
-from study.simulate import simulate
+from study.run.simulate import simulate
 
 M113 = Path(__file__).resolve().parents[2] / "scenarios" / "vehicles" / "m113.yaml"
 #: settling time [s] after which the ground reaction stays within 2 % of the weight (measured on model

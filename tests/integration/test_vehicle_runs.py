@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from ruamel.yaml import YAML
 
-from study.channels import ChannelTable
+from study.shared.channels import ChannelTable
 from study.config.scenario import RunScenario
-from study.simulate import simulate
+from study.run.simulate import simulate
 
 REFERENCE = Path(__file__).resolve().parents[2] / "scenarios" / "vehicles" / "reference.yaml"
 

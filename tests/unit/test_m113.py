@@ -13,11 +13,11 @@ import numpy as np
 import pytest
 from ruamel.yaml import YAML
 
+from study.answers.passability import vehicle_dimensions, wall_stage1_bound_m, wall_stage2_m
 from study.cli import main
 from study.config.loader import load_vehicle
 from study.config.solver import SolverSettings
 from study.config.vehicle import VehicleSpec
-from study.passability import vehicle_dimensions, wall_stage1_bound_m, wall_stage2_m
 from study.vehicle import geometry
 from study.vehicle.builder import build_vehicle
 from study.vehicle.meshes import flat_ground_mesh
