@@ -39,10 +39,11 @@ def vehicle_problems(spec: VehicleSpec) -> list[tuple[str, str]]:
             break
     lowest = rw.z_m - rw.radius_m - pad  # the pin line under the road wheels
     pitch = spec.track.pitch_m
-    others = (("sprocket.z_m", "sprocket", spec.sprocket.z_m - spec.sprocket_pitch_radius_m),
-              ("idler.z_m", "idler", spec.idler.z_m - geometry.wrap_radius(spec.idler.radius_m, pad, pitch)),
-              ("support_rollers.z_m", "support rollers", spec.support_rollers.z_m
-               - geometry.wrap_radius(spec.support_rollers.radius_m, pad, pitch)))
+    others = [("sprocket.z_m", "sprocket", spec.sprocket.z_m - spec.sprocket_pitch_radius_m),
+              ("idler.z_m", "idler", spec.idler.z_m - geometry.wrap_radius(spec.idler.radius_m, pad, pitch))]
+    if spec.support_rollers is not None:
+        others.append(("support_rollers.z_m", "support rollers", spec.support_rollers.z_m
+                       - geometry.wrap_radius(spec.support_rollers.radius_m, pad, pitch)))
     for field, name, bottom in others:
         if bottom < lowest - STAND_TOLERANCE_M:
             problems.append((field, f"the {name} reaches {lowest - bottom:.4g} m below the road wheels: the "

@@ -44,6 +44,10 @@ class Hull(StrictModel):
         ..., description="Principal moments of inertia about the hull CoM (roll x, pitch y, yaw z) [kg m^2].")
     length_m: float = Field(..., gt=0, le=MAX_DIMENSION_M,
                             description="Hull length, used for the belly/nose contact spheres [m].")
+    centre_x_m: float = Field(
+        0.0, ge=-MAX_DIMENSION_M, le=MAX_DIMENSION_M,
+        description="x of the middle of the hull's length in the hull frame [m]: the hull spans centre_x_m -+ "
+        "length_m / 2 (0: the centre of mass at mid-length).")
     width_m: float = Field(..., gt=0, le=MAX_DIMENSION_M, description="Hull width between the tracks' inner edges [m].")
     belly_z_m: float = Field(..., ge=-MAX_DIMENSION_M, le=MAX_DIMENSION_M,
                              description="Height of the hull bottom plate in the hull frame [m].")
@@ -52,7 +56,8 @@ class Hull(StrictModel):
     glacis_bottom_x_m: float = Field(
         ..., ge=-MAX_DIMENSION_M, le=MAX_DIMENSION_M,
         description="Where the belly ends and the sloped lower front plate (glacis) rises to the nose top at the "
-        "hull front, x in the hull frame [m]. Behind the idler, so the track, not the hull, meets a wall first.")
+        "hull front, x in the hull frame [m]. Behind the front idler or sprocket, so the track, not the hull, meets "
+        "a wall first.")
     contact_sphere_radius_m: float = Field(0.1, gt=0, le=MAX_DIMENSION_M,
                                            description="Radius of the hull/ground contact spheres [m].")
     contact_sphere_spacing_m: float = Field(0.5, gt=0, le=MAX_DIMENSION_M,
@@ -65,13 +70,20 @@ class Hull(StrictModel):
 
 
 class Suspension(StrictModel):
-    """Torsion-bar swing arms (trailing), one per road wheel, identical on all stations."""
+    """Torsion-bar swing arms (trailing), one per road wheel, identical on all stations but for the damper.
 
-    torsion_bar_diameter_m: float = Field(..., gt=0, le=MAX_DIMENSION_M,
-                                          description="Equivalent torsion bar diameter d [m].")
-    torsion_bar_length_m: float = Field(..., gt=0, le=MAX_DIMENSION_M,
-                                        description="Equivalent torsion bar length L [m].")
-    shear_modulus_pa: float = Field(..., gt=0, le=MAX_STIFFNESS, description="Shear modulus G of the bar steel [Pa].")
+    The bar's stiffness is given either by the bar (``torsion_bar_diameter_m``, ``torsion_bar_length_m`` and
+    ``shear_modulus_pa``) or directly (``torsion_bar_stiffness_nmprad``), not both."""
+
+    torsion_bar_diameter_m: float | None = Field(None, gt=0, le=MAX_DIMENSION_M,
+                                                 description="Equivalent torsion bar diameter d [m].")
+    torsion_bar_length_m: float | None = Field(None, gt=0, le=MAX_DIMENSION_M,
+                                               description="Equivalent torsion bar length L [m].")
+    shear_modulus_pa: float | None = Field(None, gt=0, le=MAX_STIFFNESS,
+                                           description="Shear modulus G of the bar steel [Pa].")
+    torsion_bar_stiffness_nmprad: float | None = Field(
+        None, gt=0, le=MAX_STIFFNESS,
+        description="Torsional stiffness of the bar at the arm pivot [N m/rad], instead of d, L and G.")
     arm_length_m: float = Field(..., gt=0, le=MAX_DIMENSION_M, description="Swing arm length, pivot to wheel axle [m].")
     arm_mass_kg: float = Field(..., gt=0, description="Swing arm mass [kg].")
     static_arm_angle_deg: float = Field(
@@ -82,7 +94,8 @@ class Suspension(StrictModel):
         description="Arm angle at which the bar is torque-free (initial installation angle), below horizontal [deg].")
     damper_nmsprad: list[float] = Field(
         ..., min_length=1,
-        description="Rotary damper coefficient per station, front to rear (one value: all) [N m s/rad].")
+        description="Rotary damper coefficient per station, front to rear (one value: all; 0: a station without "
+        "a damper) [N m s/rad].")
     design_travel_m: float = Field(..., gt=0, le=MAX_DIMENSION_M,
                                    description="Design dynamic travel of the wheel from static to the bump stop [m].")
     bump_stop_stiffness_npm: float = Field(
@@ -98,9 +111,25 @@ class Suspension(StrictModel):
         0.5, gt=0, le=1, description="Coefficient of restitution of the bump stop (elastomer) against the wheel and arm "
         "reduced to its lever [-] (study/vehicle/contact.py).")
 
+    @model_validator(mode="after")
+    def _check(self):
+        bar = (self.torsion_bar_diameter_m, self.torsion_bar_length_m, self.shear_modulus_pa)
+        given = self.torsion_bar_stiffness_nmprad is not None
+        if given and any(v is not None for v in bar):
+            raise ValueError("give either torsion_bar_stiffness_nmprad or the bar (torsion_bar_diameter_m, "
+                             "torsion_bar_length_m, shear_modulus_pa), not both")
+        if not given and any(v is None for v in bar):
+            raise ValueError("the torsion bar needs torsion_bar_diameter_m, torsion_bar_length_m and shear_modulus_pa "
+                             "(or torsion_bar_stiffness_nmprad instead of all three)")
+        if any(v < 0 for v in self.damper_nmsprad):
+            raise ValueError("damper_nmsprad values must be 0 or more")
+        return self
+
     @property
     def torsion_stiffness_nmprad(self) -> float:
-        """k = pi d^4 G / (32 L) [N m/rad] (paper, eq. of the torsion bar)."""
+        """The given stiffness, or k = pi d^4 G / (32 L) of the bar [N m/rad] (paper, eq. of the torsion bar)."""
+        if self.torsion_bar_stiffness_nmprad is not None:
+            return self.torsion_bar_stiffness_nmprad
         return math.pi * self.torsion_bar_diameter_m ** 4 * self.shear_modulus_pa / (32.0 * self.torsion_bar_length_m)
 
     def damper_at(self, station: int) -> float:
@@ -135,7 +164,8 @@ class RoadWheels(DualWheel):
 
 
 class Sprocket(StrictModel):
-    """Rear drive sprocket: a hub dual wheel carrying the shoes plus two rings of teeth."""
+    """Drive sprocket at one end of the track (front or rear, by its x against the idler's): a hub dual wheel
+    carrying the shoes plus two rings of teeth."""
 
     x_m: float = Field(..., ge=-MAX_DIMENSION_M, le=MAX_DIMENSION_M, description="Axle x in the hull frame [m].")
     z_m: float = Field(..., ge=-MAX_DIMENSION_M, le=MAX_DIMENSION_M, description="Axle height in the hull frame [m].")
@@ -153,23 +183,34 @@ class Sprocket(StrictModel):
 
 
 class Idler(DualWheel):
-    """The idler on a crank: an arm pivoted on the hull whose rotation a hydraulic tensioner resists.
+    """The idler on its mounting, at the other end of the track from the sprocket, with the tensioner
+    that holds the track's tension.
 
-    The crank runs from its pivot to the idler axle at ``crank_angle_deg`` above the horizontal,
-    the pivot inboard along the hull's x (behind a front idler, ahead of a rear one) and below the
-    axle, so that the track's pull on the idler and an upward load on it (a nose landing) both
-    stroke the tensioner. The tensioner cylinder acts on the crank at the idler axle, normal to the
-    crank: its stiffness, preload and damping along the cylinder act about the pivot times the
-    crank length squared (study/vehicle/idler.py)."""
+    ``mount: crank`` (a high-speed vehicle's idler arm): an arm pivoted on the hull whose rotation a
+    hydraulic tensioner resists. The crank runs from its pivot to the idler axle at ``crank_angle_deg``
+    above the horizontal, the pivot inboard along the hull's x (behind a front idler, ahead of a rear
+    one) and below the axle, so that the track's pull on the idler and an upward load on it (a nose
+    landing) both stroke the tensioner. The tensioner cylinder acts on the crank at the idler axle,
+    normal to the crank: its stiffness, preload and damping along the cylinder act about the pivot
+    times the crank length squared.
+
+    ``mount: carrier`` (the M113's, as Chrono models it): a carrier sliding on the hull along its x
+    axis, the tensioner cylinder along x pushing the idler away from the sprocket; the idler is rigid
+    vertically (study/vehicle/idler.py)."""
 
     x_m: float = Field(..., ge=-MAX_DIMENSION_M, le=MAX_DIMENSION_M,
                        description="Nominal axle x in the hull frame; the loop closure moves it forward/back [m].")
     z_m: float = Field(..., ge=-MAX_DIMENSION_M, le=MAX_DIMENSION_M, description="Axle height in the hull frame [m].")
-    crank_length_m: float = Field(..., gt=0, le=MAX_DIMENSION_M, description="Crank length, pivot to idler axle [m].")
-    crank_angle_deg: float = Field(
-        ..., gt=0, lt=90, description="Angle of the crank (pivot to idler axle) above the horizontal at the design "
-        "position; the pivot lies below the axle and inboard of it along x [deg].")
-    crank_mass_kg: float = Field(..., gt=0, le=MAX_PART_MASS_KG, description="Crank mass with its axle spindle [kg].")
+    mount: Literal["crank", "carrier"] = Field(
+        "crank", description="How the idler is held: 'crank' (an arm pivoted on the hull, the tensioner normal to "
+        "it) or 'carrier' (sliding along the hull's x, the tensioner along x).")
+    crank_length_m: float | None = Field(
+        None, gt=0, le=MAX_DIMENSION_M, description="Crank length, pivot to idler axle [m] (mount 'crank' only).")
+    crank_angle_deg: float | None = Field(
+        None, gt=0, lt=90, description="Angle of the crank (pivot to idler axle) above the horizontal at the design "
+        "position; the pivot lies below the axle and inboard of it along x [deg] (mount 'crank' only).")
+    crank_mass_kg: float | None = Field(
+        None, gt=0, le=MAX_PART_MASS_KG, description="Crank mass with its axle spindle [kg] (mount 'crank' only).")
     tensioner_stiffness_npm: float = Field(
         ..., gt=0, le=MAX_STIFFNESS, description="Stiffness of the tensioner along its cylinder [N/m] (a hydraulic "
         "cylinder on a gas accumulator: n p A^2 / V).")
@@ -180,12 +221,39 @@ class Idler(DualWheel):
         ..., ge=0, le=MAX_DAMPING, description="Damping of the tensioner along its cylinder [N s/m] (the orifice "
         "between cylinder and accumulator, linearised).")
 
+    @model_validator(mode="after")
+    def _check_mount(self):
+        crank = {"crank_length_m": self.crank_length_m, "crank_angle_deg": self.crank_angle_deg,
+                 "crank_mass_kg": self.crank_mass_kg}
+        if self.mount == "crank":
+            missing = [k for k, v in crank.items() if v is None]
+            if missing:
+                raise ValueError(f"an idler on a crank needs {', '.join(missing)}")
+        else:
+            given = [k for k, v in crank.items() if v is not None]
+            if given:
+                raise ValueError(f"{', '.join(given)} belong to mount 'crank', not to mount '{self.mount}'")
+        return self
+
+    @property
+    def crank_mass_or_zero_kg(self) -> float:
+        """The crank's mass, 0 on a carrier (whose mass is the idler body's) [kg]."""
+        return self.crank_mass_kg if self.mount == "crank" else 0.0
+
 
 class SupportRollers(DualWheel):
-    """Support (return) rollers under the top run of the track."""
+    """Support (return) rollers under the top run of the track (a vehicle without them leaves the block out)."""
 
-    x_m: list[float] = Field(..., description="Axle x positions in the hull frame, front to rear [m].")
+    x_m: list[float] = Field(..., description="Axle x positions in the hull frame, front to rear [m] (no rollers: "
+                             "leave the support_rollers block out).")
     z_m: float = Field(..., ge=-MAX_DIMENSION_M, le=MAX_DIMENSION_M, description="Axle height in the hull frame [m].")
+
+    @model_validator(mode="after")
+    def _check(self):
+        if not self.x_m:
+            raise ValueError("x_m lists no roller: for a vehicle without support rollers leave the support_rollers "
+                             "block out")
+        return self
 
 
 class Track(StrictModel):
@@ -332,7 +400,8 @@ class VehicleSpec(StrictModel):
     road_wheels: RoadWheels
     sprocket: Sprocket
     idler: Idler
-    support_rollers: SupportRollers
+    support_rollers: SupportRollers | None = Field(
+        None, description="Support rollers; left out (or null): none, the top run spans from sprocket to idler.")
     track: Track
     bushings: Bushings
     drive: Drive
@@ -347,9 +416,22 @@ class VehicleSpec(StrictModel):
         if not self.contact.wheel_stiffness_npm < self.contact.ground_stiffness_npm:
             raise ValueError("contact.wheel_stiffness_npm must be below ground_stiffness_npm (pad spheres are "
                              "shared: their own stiffness is the ground value, see study/vehicle/builder.py)")
-        if not self.idler.x_m > self.road_wheels.x_m[0] > self.road_wheels.x_m[-1] > self.sprocket.x_m:
-            raise ValueError("expected idler (front) > road wheels > sprocket (rear) in x")
+        front, rear = max(self.idler.x_m, self.sprocket.x_m), min(self.idler.x_m, self.sprocket.x_m)
+        if not front > self.road_wheels.x_m[0] > self.road_wheels.x_m[-1] > rear:
+            raise ValueError("expected the idler and the sprocket at the two ends of the track, the road wheels "
+                             f"between them in x: front {front} > road wheels {self.road_wheels.x_m[0]} .. "
+                             f"{self.road_wheels.x_m[-1]} > rear {rear}")
         return self
+
+    @property
+    def sprocket_in_front(self) -> bool:
+        """Whether the sprocket is the front end of the track (the idler then the rear one)."""
+        return self.sprocket.x_m > self.idler.x_m
+
+    @property
+    def roller_x_m(self) -> list[float]:
+        """Support roller axle x positions, front to rear [m]; empty without support rollers."""
+        return [] if self.support_rollers is None else list(self.support_rollers.x_m)
 
     @property
     def sprocket_pitch_radius_m(self) -> float:
@@ -361,7 +443,9 @@ class VehicleSpec(StrictModel):
         """Mass of both sides' wheels, arms, sprockets, idlers, rollers and tracks [kg]."""
         rw, s = self.road_wheels, self.suspension
         side = (rw.count * (rw.mass_kg + s.arm_mass_kg) + self.sprocket.mass_kg + self.idler.mass_kg
-                + self.idler.crank_mass_kg + len(self.support_rollers.x_m) * self.support_rollers.mass_kg + self.track.shoes * self.track.mass_kg)
+                + self.idler.crank_mass_or_zero_kg
+                + (0.0 if self.support_rollers is None else len(self.roller_x_m) * self.support_rollers.mass_kg)
+                + self.track.shoes * self.track.mass_kg)
         return 2.0 * side
 
     @property
@@ -371,6 +455,6 @@ class VehicleSpec(StrictModel):
 
     @property
     def body_count(self) -> int:
-        """Rigid bodies of the model: hull + per side sprocket, idler and its crank, wheels, arms, rollers, shoes."""
-        side = 3 + 2 * self.road_wheels.count + len(self.support_rollers.x_m) + self.track.shoes
+        """Rigid bodies of the model: hull + per side sprocket, idler (and its crank), wheels, arms, rollers, shoes."""
+        side = 2 + (self.idler.mount == "crank") + 2 * self.road_wheels.count + len(self.roller_x_m) + self.track.shoes
         return 1 + 2 * side

@@ -1,11 +1,12 @@
 """Build the 3-D multibody tracked vehicle in Exudyn from a :class:`VehicleSpec` and a ground mesh.
 
-Model (per side, left y > 0, right mirrored): rear drive sprocket (hub rim + two rings of tall
-teeth), front idler on a crank held by a hydraulic tensioner, ``count`` dual road wheels on trailing
-swing arms (torsion bar + rotary damper + bump stop), support rollers and a closed chain of rigid
-shoes, its pins stretched to the static track tension while the vehicle settles. Each
-subsystem is built by its own module from its block of the vehicle file (:mod:`~study.vehicle.hull`,
-:mod:`~study.vehicle.sprocket`, :mod:`~study.vehicle.idler`, :mod:`~study.vehicle.suspension`,
+Model (per side, left y > 0, right mirrored): the drive sprocket (hub rim + two rings of tall
+teeth) at one end of the track and the idler at the other (rear sprocket and front idler, or front
+sprocket and rear idler) on a crank or a sliding carrier held by a hydraulic tensioner, ``count`` dual
+road wheels on trailing swing arms (torsion bar + rotary damper + bump stop), support rollers if any
+and a closed chain of rigid shoes, its pins stretched to the static track tension while the vehicle
+settles. Each subsystem is built by its own module from its block of the vehicle file
+(:mod:`~study.vehicle.hull`, :mod:`~study.vehicle.sprocket`, :mod:`~study.vehicle.idler`, :mod:`~study.vehicle.suspension`,
 :mod:`~study.vehicle.rollers`, :mod:`~study.vehicle.track`) into one :class:`~study.vehicle.assembly.Assembly`;
 this module only wires them and adds the drive loads. Every joint is a stiff ``RigidBodySpringDamper``
 bushing:
@@ -14,8 +15,9 @@ bushing:
 - axle bearings (wheel/arm, roller/hull, sprocket/hull): stiff except about the axle (viscous);
 - arm pivots (arm/hull): the torsion bar k = pi d^4 G / (32 L) with its preload (offset = the
   installation angle) and the rotary damper about the pivot axis;
-- idler crank (crank/hull, idler/crank): bearings; the tensioner cylinder (hull anchor to idler axle) a
-  preloaded spring-damper along its length.
+- idler mounting: on a crank (crank/hull, idler/crank: bearings) or a carrier (idler/hull: a bushing
+  free along hull x); the tensioner cylinder (hull anchor to idler axle) a preloaded spring-damper
+  along its length.
 
 Contact: the subsystems declare their primitives (shoe pad spheres on the wheel rims and the ground,
 guide-horn spheres between the dual discs' inner faces, pin-end spheres on the sprocket tooth spheres,

@@ -1,6 +1,6 @@
-"""The idler on its crank, with the hydraulic tensioner that holds the track's tension.
+"""The idler on its mounting, with the hydraulic tensioner that holds the track's tension.
 
-The crank is an arm pivoted on the hull (a bushing stiff but about the hull y axis); the idler turns
+On a crank (``idler.mount: crank``), the crank is an arm pivoted on the hull (a bushing stiff but about the hull y axis); the idler turns
 on a bearing at its end. The tensioner is a cylinder from an anchor on the hull to the idler axle,
 normal to the crank at the design position (an Exudyn ``SpringDamper``: its stiffness, damping and
 compressive preload act along it, so about the pivot they act times the crank length, and its
@@ -12,7 +12,10 @@ like the track's pull does: the idler yields on its crank against the cylinder a
 road wheel yields against its torsion bar and damper. Sources: idler arm and hydraulic tensioner
 of a high-speed tracked vehicle (Wang, Rui, Yu and Li 2020, J. Vib. Control 26(11-12), 989-1000);
 a tensioning cylinder on a gas accumulator that lets the idler recoil under shock (US patent
-4,514,014). The values are the vehicle file's (``idler:`` block).
+4,514,014). On a carrier (``idler.mount: carrier``, the M113's as Chrono models it: its
+``ChTranslationalIdler``), the idler slides on the hull along x, a bushing stiff but along x and about
+its axle, and the cylinder lies along x, pushing it away from the sprocket. The values are the vehicle
+file's (``idler:`` block).
 """
 from __future__ import annotations
 
@@ -32,21 +35,15 @@ CYLINDER_LENGTH_M = 0.5
 
 
 def add_idler(asm: Assembly, hull: Body, position) -> tuple[Body, int]:
-    """The idler at world ``position`` [m] on its crank (pivot and tensioner from the vehicle file), and
-    the tensioner's connector number."""
+    """The idler at world ``position`` [m] on its mounting (crank or carrier, tensioner from the vehicle
+    file), and the tensioner's connector number."""
     idl = asm.spec.idler
-    crank_geo = geometry.idler_crank(asm.spec, asm.geo)
     axle = np.asarray(position, float)
-    along = np.array([crank_geo.along[0], 0.0, crank_geo.along[1]])
     idler = asm.body(idl.mass_kg, disc_inertia(idl.mass_kg, idl.radius_m, dual_width(idl)), axle)
-    pivot = axle - crank_geo.length_m * along
-    pitch = math.atan2(along[2], along[0])   # the crank's axis above hull x (a rotation about -y)
-    crank = asm.body(idl.crank_mass_kg, crank_inertia(idl.crank_mass_kg, crank_geo.length_m, CRANK_SPINDLE_M),
-                     0.5 * (pivot + axle), rot_y(-pitch))
-    asm.bearing(crank, idler, axle, asm.spec.drive.bearing_damping_nmsprad)
-    asm.bearing(hull, crank, pivot, asm.spec.drive.bearing_damping_nmsprad)
-    # the cylinder pushes the idler along the crank's tangent, outboard and down (tensioning)
-    push = math.copysign(1.0, along[0]) * np.array([along[2], 0.0, -along[0]])
+    if idl.mount == "crank":
+        push = _crank(asm, hull, idler, axle)
+    else:
+        push = _carrier(asm, hull, idler, axle)
     anchor = axle - CYLINDER_LENGTH_M * push
     m_hull = asm.mbs.AddMarker(items.MarkerBodyPosition(bodyNumber=hull.body, localPosition=list(anchor - hull.position)))
     m_idler = asm.mbs.AddMarker(items.MarkerBodyPosition(bodyNumber=idler.body, localPosition=[0.0, 0.0, 0.0]))
@@ -56,3 +53,26 @@ def add_idler(asm: Assembly, hull: Body, position) -> tuple[Body, int]:
         visualization=items.VSpringDamper(show=False)))
     asm.rim(idler, idl, RIM_SEGMENTS["idler"])
     return idler, tensioner
+
+
+def _crank(asm: Assembly, hull: Body, idler: Body, axle: np.ndarray) -> np.ndarray:
+    """The crank body and its two bearings; the unit vector (3,) along which the cylinder pushes the
+    idler: the crank's tangent, outboard and down (tensioning)."""
+    idl = asm.spec.idler
+    crank_geo = geometry.idler_crank(asm.spec, asm.geo)
+    along = np.array([crank_geo.along[0], 0.0, crank_geo.along[1]])
+    pivot = axle - crank_geo.length_m * along
+    pitch = math.atan2(along[2], along[0])   # the crank's axis above hull x (a rotation about -y)
+    crank = asm.body(idl.crank_mass_kg, crank_inertia(idl.crank_mass_kg, crank_geo.length_m, CRANK_SPINDLE_M),
+                     0.5 * (pivot + axle), rot_y(-pitch))
+    asm.bearing(crank, idler, axle, asm.spec.drive.bearing_damping_nmsprad)
+    asm.bearing(hull, crank, pivot, asm.spec.drive.bearing_damping_nmsprad)
+    return math.copysign(1.0, along[0]) * np.array([along[2], 0.0, -along[0]])
+
+
+def _carrier(asm: Assembly, hull: Body, idler: Body, axle: np.ndarray) -> np.ndarray:
+    """The sliding carrier: a bushing stiff but along hull x (joint y) and about the axle; the unit vector
+    (3,) along which the cylinder pushes the idler: along x, away from the sprocket."""
+    k6, d6 = asm.bushing_values(along_y=(0.0, 0.0), about_z=(0.0, asm.spec.drive.bearing_damping_nmsprad))
+    asm.joint(hull, idler, axle, k6, d6)
+    return np.array([math.copysign(1.0, asm.geo.idler_x - asm.geo.sprocket[0]), 0.0, 0.0])
