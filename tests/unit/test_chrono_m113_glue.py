@@ -1,0 +1,113 @@
+"""The Chrono cross-check glue (benchmarks/chrono_m113/) without Chrono: the OBJ export of a workbench
+road, and a run through a stand-in driver that writes the driver's CSV for a known motion."""
+from __future__ import annotations
+
+import json
+import math
+import stat
+import sys
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks" / "chrono_m113"))
+from chrono_csv import TRACK_REAR_BEHIND_REFERENCE_M, DriverRecord, crossing  # noqa: E402
+from export_terrain import build_for_m113, main as export_main, terrain_from_block, write_obj  # noqa: E402
+from run_chrono import REFERENCE_AHEAD_OF_COM_M, ChronoRun, run_chrono  # noqa: E402
+
+
+def _read_obj(path: Path) -> tuple[np.ndarray, np.ndarray]:
+    vertices, faces = [], []
+    for line in path.read_text().splitlines():
+        if line.startswith("v "):
+            vertices.append([float(v) for v in line.split()[1:]])
+        elif line.startswith("f "):
+            faces.append([int(i) - 1 for i in line.split()[1:]])
+    return np.array(vertices), np.array(faces)
+
+
+def test_obj_holds_the_workbench_mesh_with_normals_up(tmp_path):
+    spec = terrain_from_block({"type": "wall", "height_m": 0.6, "position_m": 7.0, "length_m": 20.0})
+    terrain = build_for_m113(spec, apron_m=12.0)
+    write_obj(terrain, tmp_path / "wall.obj")
+    points, faces = _read_obj(tmp_path / "wall.obj")
+    np.testing.assert_allclose(points, terrain.mesh.points, atol=1e-8)
+    np.testing.assert_array_equal(faces, terrain.mesh.triangles)
+    normals = np.cross(points[faces[:, 1]] - points[faces[:, 0]], points[faces[:, 2]] - points[faces[:, 0]])
+    vertical = np.abs(normals[:, 2]) < 1e-12
+    assert np.all(normals[~vertical, 2] > 0)                       # road surface: normals up
+    assert np.all(normals[vertical, 0] < 0)                        # the wall's face looks at the vehicle (-x)
+    assert points[:, 0].min() == pytest.approx(-12.0)              # the apron behind x = 0
+    assert points[:, 2].max() == pytest.approx(0.6)                # the wall's top, in the workbench's frame
+    assert points[:, 1].min() == pytest.approx(-3.0) and points[:, 1].max() == pytest.approx(3.0)
+
+
+def test_export_refuses_a_bad_terrain_block_with_exit_2(tmp_path, capsys):
+    code = export_main(["--terrain-json", '{"type": "wall", "height_m": -1}', "--out", str(tmp_path / "x.obj")])
+    assert code == 2
+    assert "height_m" in capsys.readouterr().err
+    assert not (tmp_path / "x.obj").exists()
+
+
+#: A stand-in for m113_driver: drives the chassis reference point from --start-x at exactly
+#: --speed-mps, seat az = A sin(2 pi f t) once the centre of mass is past x = 0 (zero before), static
+#: wheel loads summing to the weight; prints the driver's closing lines.
+FAKE_DRIVER = textwrap.dedent('''\
+    #!{python}
+    import math, sys
+    args = dict(zip(sys.argv[1::2], sys.argv[2::2]))
+    v, x0, d = float(args["--speed-mps"]), float(args["--start-x"]), float(args["--distance-m"])
+    fs, ahead = float(args["--sample-hz"]), {ahead}
+    mass = 11000.0
+    wheels = ["load_wheel%d_%s_n" % (i, s) for s in ("left", "right") for i in range(1, 6)]
+    with open(args["--out"], "w") as out:
+        out.write("time_s,ax_mps2,ay_mps2,az_mps2,x_m,y_m,z_m,com_x_m,com_z_m,speed_mps,pitch_rad,roll_rad,"
+                  + ",".join(wheels) + "\\n")
+        n = int(d / v * fs) + 1
+        for k in range(n):
+            t = k / fs
+            x = x0 + v * t
+            com = x - ahead
+            az = 2.0 * math.sin(2 * math.pi * 6.0 * t) if com >= 0 else 0.0
+            loads = [mass * 9.81 / 10] * 10
+            out.write(",".join("%.9g" % c for c in [t, 0, 0, az, x, 0, 0.6, com, 1.0, v, 0, 0] + loads) + "\\n")
+    print("M113 (stand-in): mass %g kg, 63+64 shoes" % mass)
+    print("wall time: %g s for %g s simulated (settling included): %g s per simulated s; "
+          "driving alone %g s per simulated s" % (2.0, d / v + 1, 2.0 / (d / v + 1), 0.1))
+''')
+
+
+@pytest.fixture
+def fake_driver(tmp_path) -> Path:
+    path = tmp_path / "fake_driver"
+    path.write_text(FAKE_DRIVER.format(python=sys.executable, ahead=REFERENCE_AHEAD_OF_COM_M))
+    path.chmod(path.stat().st_mode | stat.S_IXUSR)
+    return path
+
+
+def test_a_road_run_is_measured_on_the_workbench_stretch(tmp_path, fake_driver):
+    spec = terrain_from_block({"type": "flat", "length_m": 100.0})
+    summary = run_chrono(ChronoRun(spec, 10.0, duration_s=4.0, run_up_m=15.0), tmp_path / "run", fake_driver)
+    assert summary["status"] == "completed"
+    assert summary["window_start_s"] == pytest.approx(1.5, abs=2 / 500)   # 15 m run-up at 10 m/s
+    assert summary["window_s"] == pytest.approx(4.0, abs=2 / 500)
+    assert summary["speed_error_pct"] == pytest.approx(0.0, abs=1e-6)
+    assert summary["static_load_error_pct"] == pytest.approx(0.0, abs=1e-6)
+    assert summary["wall_per_simulated_s"] > 0
+    # A 6 Hz sine of amplitude 2 m/s^2 from the window start: Wk is 1.00-1.04 between 5 and 8 Hz
+    # (ISO 2631-1 Table 3), so the weighted RMS is 2/sqrt(2) within 5 %; had the window taken in the
+    # silent run-up, the RMS would be lower by the square root of the silent fraction.
+    awz = json.loads((tmp_path / "run" / "metrics.json").read_text())["awz_mps2"]
+    assert awz == pytest.approx(2 / math.sqrt(2), rel=0.05)
+
+
+def test_crossing_needs_the_rear_of_the_track_past_the_obstacle_and_motion():
+    x = np.linspace(0.0, 12.0, 61)
+    moving = DriverRecord(Path("moving.csv"), {"x_m": x, "speed_mps": np.full_like(x, 1.4)})
+    rear_max = x.max() - TRACK_REAR_BEHIND_REFERENCE_M
+    assert crossing(moving, rear_max - 0.1)["crossed"]
+    assert not crossing(moving, rear_max + 0.1)["crossed"]
+    held = DriverRecord(Path("held.csv"), {"x_m": x, "speed_mps": np.where(x < 11.0, 1.4, 0.0)})
+    assert not crossing(held, rear_max - 0.1)["crossed"]            # past, but stopped: held on the far side
