@@ -81,7 +81,7 @@ class Cases:
     # -- families -------------------------------------------------------------------------------------
     def flat(self) -> dict:
         spec = terrain_from_block({"type": "flat", "length_m": 200.0})
-        return self.run("flat/flat_10mps", ChronoRun(spec, 10.0, duration_s=10.0))
+        return self.run("flat/flat_10mps", ChronoRun(spec, 10.0, duration_s=10.0, settle_s=3.0))
 
     def half_round(self) -> dict:
         table = {}

@@ -10,11 +10,12 @@
 // (x along the road, y to the left, z up); metres, seconds, newtons, radians.
 //
 // A run: the vehicle is placed with its chassis reference point (the sprocket centres' midpoint) at
-// (--start-x, 0, ground + --start-z), settles with the brakes on for --settle-s, then drives from
-// rest with a speed controller (Chrono::Vehicle's path follower on a straight line y = 0: a PI on
-// throttle/brake and a proportional steering on the look-ahead point). The CSV's time starts when
-// driving starts. The run ends after --distance-m driven (chassis reference point along x) or
-// --duration-s of driving, whichever is given, or at --max-time-s, or when the model fails.
+// (--start-x, 0, --start-z) in the world (the flat apron behind the road is at z = 0), settles with
+// the brakes on for --settle-s, then drives from rest with a speed controller (Chrono::Vehicle's
+// path follower on a straight line y = 0: a PI on throttle/brake and a proportional steering on the
+// look-ahead point). The CSV's time starts when driving starts. The run ends after --distance-m
+// driven (chassis reference point along x) or --duration-s of driving, whichever is given, or at
+// --max-time-s, or when the model fails.
 //
 // CSV columns (one row per sample, --sample-hz):
 //   time_s                       driving time [s]
@@ -67,7 +68,7 @@ constexpr int EXIT_HELD = 3;
 
 const char* USAGE =
     "usage: m113_driver --terrain FILE.obj|flat --speed-mps V (--distance-m D | --duration-s T) --out FILE.csv\n"
-    "                   [--step-s 5e-4] [--sample-hz 500] [--settle-s 1.0] [--start-x -20] [--start-z 0.8]\n"
+    "                   [--step-s 5e-4] [--sample-hz 500] [--settle-s 1.0] [--start-x -20] [--start-z 0.6]\n"
     "                   [--max-time-s T] [--chassis-collision none|primitives] [--friction 0.9]\n"
     "                   [--terrain-young-pa 2e7] [--terrain-restitution 0.01] [--threads 1]\n"
     "                   [--speed-gains KP,KI,KD] [--quiet]\n";
@@ -83,7 +84,7 @@ struct Options {
     double sample_hz = 500;
     double settle_s = 1.0;
     double start_x_m = -20;
-    double start_z_m = 0.8;
+    double start_z_m = 0.6;  // the track built at design: its lowest shoe face 0.58 m below the reference point
     double max_time_s = -1;
     std::string chassis_collision = "primitives";
     double friction = 0.9;

@@ -72,7 +72,7 @@ class ChronoRun:
     distance_m: float | None = None
     duration_s: float | None = None
     sample_rate_hz: float = 500.0
-    settle_s: float = 1.0
+    settle_s: float = 2.0
     step_s: float = 5e-4
     run_up_m: float | None = None
     max_time_s: float | None = None
@@ -194,7 +194,7 @@ def run_from_args(args: argparse.Namespace) -> ChronoRun:
         overrides[key] = parse_value(value)
     if args.terrain_json is not None:
         spec = terrain_from_block(json.loads(args.terrain_json), "--terrain-json")
-        speed_kmh, distance_m, duration_s, rate, settle = args.speed_kmh, args.distance_m, args.duration_s, 500.0, 1.0
+        speed_kmh, distance_m, duration_s, rate, settle = args.speed_kmh, args.distance_m, args.duration_s, 500.0, 2.0
     else:
         run_file, _ = load_run_file(args.scenario)
         spec = terrain_from_run_file(args.scenario, overrides)
@@ -203,6 +203,8 @@ def run_from_args(args: argparse.Namespace) -> ChronoRun:
         if args.distance_m is not None or args.duration_s is not None:
             distance_m, duration_s = args.distance_m, args.duration_s
         rate, settle = run_file.sample_rate_hz, run_file.settle_s
+    if args.settle_s is not None:
+        settle = args.settle_s
     if speed_kmh is None or not speed_kmh > 0:
         raise InputError(Problem("--speed-kmh", 0, 0, "speed_kmh", "a positive speed is needed"))
     if (distance_m is None) == (duration_s is None):
@@ -226,6 +228,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--duration-s", type=float, help="evaluated time from x = 0 [s] (overrides the scenario)")
     parser.add_argument("--run-up-m", type=float, help="flat run-up behind x = 0 [m] (default: from the speed)")
     parser.add_argument("--max-time-s", type=float, help="driving-time limit [s] (an obstacle that holds the vehicle)")
+    parser.add_argument("--settle-s", type=float, help="settling with the brakes on before driving [s] "
+                        "(default: the scenario's)")
     parser.add_argument("--step-s", type=float, default=5e-4, help="integration step [s] (default 5e-4)")
     parser.add_argument("--chassis-collision", choices=("none", "primitives"), default="primitives",
                         help="hull belly contact with the ground (default primitives)")
