@@ -12,6 +12,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from study.metrics.weighting import analog_response
+
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks" / "chrono_m113"))
 from chrono_csv import TRACK_REAR_BEHIND_REFERENCE_M, DriverRecord, crossing  # noqa: E402
 from export_terrain import build_for_m113, main as export_main, terrain_from_block, write_obj  # noqa: E402
@@ -96,11 +98,11 @@ def test_a_road_run_is_measured_on_the_workbench_stretch(tmp_path, fake_driver):
     assert summary["speed_error_pct"] == pytest.approx(0.0, abs=1e-6)
     assert summary["static_load_error_pct"] == pytest.approx(0.0, abs=1e-6)
     assert summary["wall_per_simulated_s"] > 0
-    # A 6 Hz sine of amplitude 2 m/s^2 from the window start: Wk is 1.00-1.04 between 5 and 8 Hz
-    # (ISO 2631-1 Table 3), so the weighted RMS is 2/sqrt(2) within 5 %; had the window taken in the
-    # silent run-up, the RMS would be lower by the square root of the silent fraction.
+    # A 6 Hz sine of amplitude 2 m/s^2 from the window start: its Wk-weighted RMS is 2/sqrt(2) |Wk(6 Hz)|,
+    # less the filters' onset transient (0.5 % over 4 s); evaluated from t = 0 instead of the window
+    # start, the 1.5 s of silent run-up would lower it by 15 %.
     awz = json.loads((tmp_path / "run" / "metrics.json").read_text())["awz_mps2"]
-    assert awz == pytest.approx(2 / math.sqrt(2), rel=0.05)
+    assert awz == pytest.approx(2 / math.sqrt(2) * abs(analog_response("Wk", 6.0)), rel=0.02)
 
 
 def test_crossing_needs_the_rear_of_the_track_past_the_obstacle_and_motion():
