@@ -205,7 +205,8 @@ def markdown(results: dict) -> str:
                       "|---|---|---|---|---|"]
             lines += [f"| {size:.3f} | {ok} | {status} | {fmt(past)} | {fmt(wall)} |"
                       for size, ok, status, past, wall in entry["runs"]]
-            lines += [f"| largest crossed | {fmt(entry.get('largest_crossed_m'))} m (published {published} m) | | | |", ""]
+            note = f" ({entry['note']})" if "note" in entry else ""
+            lines += [f"| largest crossed | {fmt(entry.get('largest_crossed_m'))} m (published {published} m){note} | | | |", ""]
     return "\n".join(lines)
 
 
