@@ -113,3 +113,13 @@ def test_crossing_needs_the_rear_of_the_track_past_the_obstacle_and_motion():
     assert not crossing(moving, rear_max + 0.1)["crossed"]
     held = DriverRecord(Path("held.csv"), {"x_m": x, "speed_mps": np.where(x < 11.0, 1.4, 0.0)})
     assert not crossing(held, rear_max - 0.1)["crossed"]            # past, but stopped: held on the far side
+
+
+def test_threshold_speed_is_interpolated_between_the_bracketing_runs():
+    from cases import first_crossing
+
+    rows = [(5, 10.0), (10, 20.0), (15, 30.0)]
+    assert first_crossing(rows, 24.5) == pytest.approx(12.25)      # linear between 10 and 15 km/h
+    assert first_crossing(rows, 5.0) == 5                            # already reached at the lowest speed
+    assert first_crossing(rows, 31.0) is None                        # never reached in the range
+    assert first_crossing([(5, 10.0), (10, None)], 24.5) is None     # a failed run: no threshold claimed
