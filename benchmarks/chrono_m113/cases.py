@@ -32,7 +32,7 @@ if str(HERE) not in sys.path:
 
 from export_terrain import build_for_m113, terrain_from_block  # noqa: E402
 from run_chrono import ChronoRun, find_driver, run_chrono  # noqa: E402
-from study.errors import EXIT_BAD_INPUT, EXIT_OK, InputError  # noqa: E402
+from study.shared.errors import EXIT_BAD_INPUT, EXIT_OK, InputError  # noqa: E402
 
 G = 9.80665
 #: NRMM's obstacle ride limit: 2.5 g peak at the driver [m/s^2].

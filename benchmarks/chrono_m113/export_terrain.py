@@ -31,7 +31,7 @@ if str(ROOT) not in sys.path:
 
 from study.config.loader import load_run_file, set_dotted  # noqa: E402
 from study.config.terrain import TerrainSpec  # noqa: E402
-from study.errors import EXIT_BAD_INPUT, EXIT_OK, InputError, Problem  # noqa: E402
+from study.shared.errors import EXIT_BAD_INPUT, EXIT_OK, InputError, Problem  # noqa: E402
 from study.terrain.build import Terrain, build_terrain  # noqa: E402
 
 #: Mesh step along the road [m]: half the M113's shoe pitch (0.154 m), as the workbench meshes for its vehicles.

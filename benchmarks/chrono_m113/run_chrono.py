@@ -44,7 +44,7 @@ from chrono_csv import crossing, read_driver_csv, road_window, static_state, win
 from export_terrain import build_for_m113, parse_value, terrain_from_block, terrain_from_run_file, write_obj  # noqa: E402
 from study.cli import main as cli_main  # noqa: E402
 from study.config.loader import load_run_file  # noqa: E402
-from study.errors import EXIT_BAD_INPUT, EXIT_OK, EXIT_RUNTIME, InputError, Problem  # noqa: E402
+from study.shared.errors import EXIT_BAD_INPUT, EXIT_OK, EXIT_RUNTIME, InputError, Problem  # noqa: E402
 
 DRIVER_ENV = "CHRONO_M113_DRIVER"
 #: Chassis reference point (sprocket axles) ahead of the chassis centre of mass [m] (Chrono 10.0.0,
