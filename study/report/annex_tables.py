@@ -91,7 +91,15 @@ BUILT_IN_ASSUMPTIONS = (
      "the vehicle settles", "assumed",
      "an idler arm with a hydraulic tensioner as in high-speed tracked vehicles (Wang et al. 2020, J. Vib. "
      "Control 26); the values are not the paper's vehicle's; the orifice is linearised and the relief valve "
-     "of a real tensioner is not modelled"),
+     "of a real tensioner is not modelled; a vehicle file may put the idler on a carrier sliding along x "
+     "instead (idler.mount: carrier, the M113's as Chrono models it)"),
+    ("Contact damping cap", "each pair's damping (Hunt-Crossley's alpha F) and its regularised friction "
+     "(mu F / v_reg) stop growing at 0.5 m / h of the lightest body share they act on (a pad's 5.5 kg: "
+     "8.3e3 N s/m at h = 1/3000 s), so that the explicit step holds them", "numerical",
+     "the cap binds above about 22 kN on a pad (5 times its static load): in a strike that loads the pads "
+     "beyond that (a wall's edge, the rear sprocket landing) the contacts dissipate less than their "
+     "restitution says, and the cap halves with the step (h c / m < 2 is velocity Verlet's limit; at 1 each "
+     "a pad squeezed between a rim and a wall's edge chattered at half the step rate)"),
     ("Obstacle run outcome", "completed only when the rear of the track is past the obstacle's last edge "
      "and the vehicle moves; bounced or rolled back 1 m, or not across at twice the nominal driving time "
      "plus the stuck time: not passed", "assumed",
