@@ -260,6 +260,11 @@ def hertz_coefficient(tangent_stiffness_npm: float, load_n: float, exponent: flo
     return load_n / depth ** exponent
 
 
+#: tooth spheres of one sprocket that may strike the ground at once (two adjacent teeth on each of its two
+#: rings): the tooth/ground pair's damping cap takes this share of the sprocket's mass, the body the tooth
+#: is on (numerical, as :data:`DAMPING_STEP_LIMIT`)
+TEETH_ON_GROUND = 4
+
 #: the explicit step holds a damper c on a mass m while h c / m stays below 2 (velocity Verlet, pure
 #: damping); the compiled path's damping coefficient of a pair, and its regularised friction's, stop
 #: growing at this h c / m of the lightest body share it acts on: a pad between a rim and the ground
@@ -317,6 +322,7 @@ def pair_laws(spec: VehicleSpec) -> dict[str, PairLaw]:
         "horn/ground": PairLaw(c.ground_stiffness_npm, n_g, alpha(c.ground_restitution), 1.0,
                                c.ground_friction_decay_spm, True, pad),
         "pin/ground": PairLaw(steel_k, 1.0, alpha(c.tooth_restitution), 1.0, c.ground_friction_decay_spm, True, pin),
-        "tooth/ground": PairLaw(steel_k, 1.0, alpha(c.tooth_restitution), c.wheel_friction, light_mass_kg=pin),
+        "tooth/ground": PairLaw(steel_k, 1.0, alpha(c.tooth_restitution), c.wheel_friction,
+                                light_mass_kg=spec.sprocket.mass_kg / TEETH_ON_GROUND),
         "pad/pad": PairLaw(c.ground_stiffness_npm, 1.0, alpha(c.ground_restitution), 0.0, light_mass_kg=pad),
     }

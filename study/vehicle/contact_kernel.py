@@ -335,7 +335,9 @@ def wheel_contacts(f, stats, shoe_body, shoe_side, shoe_pads, shoe_horn, shoe_re
                    sphere_local, sphere_radius, pad_law, horn_law, laws, v_reg, pos, rot, vel, omega):
     """Pads and horns of every shoe on the rims of its side. ``shoe_pads`` (N, P) sphere indices
     (-1 unused), ``shoe_horn`` (N,) (-1 none), ``rim_geom`` (W, 4): radius, half gap, disc width,
-    face depth [m]."""
+    face depth [m]. ``stats[L + w]`` (L laws) sums the vertical force on rim w of its contacts above
+    its axle [N] (a run of the track lying on the wheel from above: not a load the wheel carries)."""
+    n_laws = laws.shape[0]
     pk, pe, pa, pm, pd, pc = _law_row(laws, pad_law)
     hk, he, ha, hm, hd, hc = _law_row(laws, horn_law)
     for w in range(rim_body.shape[0]):
@@ -377,6 +379,8 @@ def wheel_contacts(f, stats, shoe_body, shoe_side, shoe_pads, shoe_horn, shoe_re
                 _apply(f, sb, px, py, pz, fx, fy, fz, pos, rot)
                 _apply(f, rb, px, py, pz, -fx, -fy, -fz, pos, rot)
                 stats[law] += fn
+                if pz > pos[rb, 2]:
+                    stats[n_laws + w] -= fz
 
 
 @njit(cache=True, inline="always")
@@ -457,8 +461,9 @@ def evaluate(q, qt, f, stats, ref_pos, ref_rot, pos, rot, vel, omega, buf, laws,
              rim_body, rim_side, rim_geom, pad_law, horn_law,
              sprocket_body, sprocket_side, sprocket_reach, tooth_first, tooth_count, tooth_law,
              pairs, pair_law):
-    """Every contact force for the coordinates ``q``, ``qt`` into ``f`` (zeroed first); ``stats`` (L,)
-    the summed normal force of each law [N]; ``active`` (4,) switches ground, wheels, teeth and fixed
+    """Every contact force for the coordinates ``q``, ``qt`` into ``f`` (zeroed first); ``stats`` (L + W,)
+    the summed normal force of each law [N], then each rim's vertical force from above its axle [N]
+    (:func:`wheel_contacts`); ``active`` (4,) switches ground, wheels, teeth and fixed
     pairs on (1) or off (0; only to measure what a family costs)."""
     f[:] = 0.0
     stats[:] = 0.0

@@ -113,3 +113,9 @@ class GeneralContactForces:
     def system_forces(self) -> np.ndarray:
         """Generalised contact force on every ODE2 coordinate of the system [N, N m]."""
         return self.gc.GetSystemODE2RhsContactForces(copy=False)
+
+    def wheel_loads_z(self, bodies) -> np.ndarray:
+        """The vertical contact force [N] on each of ``bodies``, upward positive: the reference path does not
+        tell contacts below the axle from those above it, and its linear laws pull at separation."""
+        f = self.system_forces()
+        return np.array([f[b.ode2 + 2] for b in bodies])

@@ -74,9 +74,10 @@ class Probe:
                      for s in self.m.sides)
 
     def wheel_loads(self) -> np.ndarray:
-        """Vertical contact force on each road wheel (2, count), left first, front first [N] (upward positive)."""
-        f = self.m.contact.system_forces()
-        return np.array([[f[w.ode2 + 2] for w in side.wheels] for side in self.m.sides])
+        """The vertical load each road wheel carries (2, count), left first, front first [N] (upward positive):
+        its contact force from below its axle (the compiled path leaves out a slack top run lying on the
+        wheel, which is no load on the suspension; the reference path gives the net vertical contact force)."""
+        return np.array([self.m.contact.wheel_loads_z(side.wheels) for side in self.m.sides])
 
     def body_velocity(self, body: Body) -> np.ndarray:
         """World velocity of a body's node [m/s]."""

@@ -135,7 +135,7 @@ class VehicleContact:
         self.ref_pos, self.ref_rot = ref[:, :3].copy(), ref[:, 3:].copy()
         self.work = contact_kernel.empty_work(nb)
         self.f = np.zeros(6 * nb)
-        self.stats = np.zeros(len(LAW_NAMES))
+        self.stats = np.zeros(len(LAW_NAMES) + len(a["rim_body"]))
         self._system_index = None
         self.object = asm.mbs.AddObject(items.ObjectGenericODE2(
             nodeNumbers=[b.node for b in self.bodies], massMatrix=_empty_matrix(6 * nb),
@@ -228,6 +228,15 @@ class VehicleContact:
         out = np.zeros(self._system_size)
         out[self._system_index] = self.f
         return out
+
+    def wheel_loads_z(self, bodies) -> np.ndarray:
+        """The vertical load [N] each of ``bodies`` (rimmed wheels) carries from its contacts below its
+        axle, of the last evaluation: its vertical contact force less that of contacts above its axle (a
+        slack run of the track lying on it). Upward positive; the laws never pull, so never below zero."""
+        f, above = self.system_forces(), self.stats[len(self.law_names):]
+        rim_of = {int(b): w for w, b in enumerate(self.arrays["rim_body"])}
+        index = {id(b): i for i, b in enumerate(self.bodies)}
+        return np.array([f[b.ode2 + 2] - above[rim_of[index[id(b)]]] for b in bodies])
 
     def normal_force_by_law(self) -> dict[str, float]:
         """Summed normal force of each pair law in the last evaluation [N]."""

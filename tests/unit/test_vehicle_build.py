@@ -100,3 +100,24 @@ def test_the_bodies_carry_the_vehicle_mass_and_give_its_centre_of_mass_velocity(
     velocity = probe.vehicle_velocity()
     assert float(velocity @ rot[:, 0]) == pytest.approx(8.0, rel=1e-9)
     assert np.linalg.norm(velocity - (velocity @ rot[:, 0]) * rot[:, 0]) < 1e-9 * 8.0
+
+
+def test_a_run_of_track_lying_on_a_wheel_from_above_is_no_load_on_it(model):
+    """A top-run shoe moved down onto road wheel 3 (its pads 5 mm into the rim's top): the wheel's net
+    vertical contact force goes down by what that shoe presses, while the load the wheel carries (its
+    contacts below the axle, the wheel-load channels) stays what the bottom run gives it."""
+    c = model.contact
+    side, wheel = model.sides[0], model.sides[0].wheels[2]
+    index = {id(b): i for i, b in enumerate(c.bodies)}
+    q, qt = np.zeros(6 * len(c.bodies)), np.zeros(6 * len(c.bodies))
+    c.evaluate(q, qt)
+    net_before, load_before = c.system_forces()[wheel.ode2 + 2], c.wheel_loads_z([wheel])[0]
+    top = max(side.shoes, key=lambda s: c.ref_pos[index[id(s)], 2])        # a shoe of the top run
+    w, s = c.ref_pos[index[id(wheel)]], c.ref_pos[index[id(top)]]
+    rw, pad = model.spec.road_wheels.radius_m, model.spec.track.pad_radius_m
+    target = np.array([w[0], s[1], w[2] + rw + pad - 0.005])
+    q[6 * index[id(top)]: 6 * index[id(top)] + 3] = target - s
+    c.evaluate(q, qt)
+    net, load = c.system_forces()[wheel.ode2 + 2], c.wheel_loads_z([wheel])[0]
+    assert net < net_before - 1e3          # the shoe presses the wheel down by kN
+    assert load == pytest.approx(load_before, rel=1e-9, abs=1e-6)

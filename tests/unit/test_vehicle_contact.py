@@ -119,3 +119,15 @@ def test_the_compiled_paths_damping_keeps_the_explicit_step_stable(spec):
     for name in ("pad/wheel", "pad/ground"):
         assert h * laws[name].alpha * static_pad_load_n(spec) / pad_share < 0.1, name
         assert h * laws[name].alpha * 10 * static_pad_load_n(spec) / pad_share < 1.0, name
+
+
+def test_a_sprocket_tooth_on_the_ground_is_damped_against_the_sprocket_not_a_pin(spec):
+    """The damping cap of each pair is set by the lightest body the pair acts on: a tooth striking the
+    ground moves the sprocket (its mass shared by the teeth that may touch at once), not a shoe's pin;
+    a pin on the ground moves its shoe."""
+    from study.vehicle.contact import TEETH_ON_GROUND, linear_laws, pair_laws
+
+    laws, m = pair_laws(spec), linear_laws(spec).effective_mass_kg
+    assert laws["tooth/ground"].light_mass_kg == pytest.approx(spec.sprocket.mass_kg / TEETH_ON_GROUND)
+    assert laws["tooth/ground"].light_mass_kg > 5 * laws["pin/ground"].light_mass_kg
+    assert laws["pin/ground"].light_mass_kg == laws["pin/tooth"].light_mass_kg == m["pin/tooth"]
