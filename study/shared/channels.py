@@ -7,7 +7,8 @@ kinematic (gravity excluded), seats in the hull frame, ``hull_az_mps2`` world ve
 ``idler_vz_left_mps`` the world vertical velocities of the hull CoM and of the left idler's axle; ``pitch_rad`` positive nose down, ``roll_rad``
 positive right side down (ISO 8855); ``travel_wheel1_m`` height of the left front road-wheel axle in
 the hull frame minus its design static value (positive: wheel towards the hull); ``load_wheel<i>_<side>_n``
-vertical contact force the track exerts on the wheel (upward positive); ``sprocket_torque_*``
+the vertical load the wheel carries from the track below its axle (upward positive; a slack top run
+lying on the wheel is left out: :meth:`study.vehicle.probe.Probe.wheel_loads`); ``sprocket_torque_*``
 applied drive torque (positive drives forward); ``hull_lateral_m`` CoM drift to the left of the start
 line; ``track_slip`` = 1 - v / (omega_s r_p), omega_s the sprocket speed relative to the hull (0 below
 0.1 m/s chain speed).
