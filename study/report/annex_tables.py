@@ -60,9 +60,10 @@ BUILT_IN_ASSUMPTIONS = (
      "priority): a power-limited run loses speed, not its line", "assumed",
      "runs above about 45 km/h on the roughest roads are power-limited (1.1 MW) and end 1-10 % below "
      "their target speed; the tables show the target speed"),
-    ("Integration step and the seat indices", "velocity Verlet at h = 1/3000 s; y1-y4 within 1 % of their "
-     "values at 1/6000 s", "numerical",
-     "class C road, 30 km/h, model 0.5.0 (benchmarks/step_convergence.py, benchmarks/RESULTS.md); model 0.4.0, "
+    ("Integration step and the seat indices", "velocity Verlet at h = 1/3000 s, the largest stable step of "
+     "model 0.6.0 (1/2500 s is not); y1-y3 within 1 % and y4 within 2.1 % of their values at 1/6000 s",
+     "numerical",
+     "class C road, 30 km/h, model 0.6.0 (benchmarks/step_convergence.py, benchmarks/RESULTS.md); model 0.4.0, "
      "with the friction regularised at 0.1 m/s, moved 8 % and did not converge down to 1/12000 s"),
     ("Friction regularisation", "Coulomb friction of every contact linear below a slip of 0.5 m/s: a stand-in "
      "for the rubber pads' tangential compliance, which the contact law lacks; a longitudinal slip stiffness "
@@ -74,7 +75,8 @@ BUILT_IN_ASSUMPTIONS = (
      "-> sprocket axle 2.83 m: the front sets the static limit", "reconstructed",
      "the paper's 2.75 m trench fails at the front; the hull nose (assumed) decides the simulated trench "
      "and wall limits (model 0.3.0: 5 cm of glacis foot moved the trench limit from below 2.775 m to above "
-     "2.95 m); model 0.4.0 at 6 km/h: trench [2.75, 2.78) m, wall [0.95, 1.00) m (benchmarks/RESULTS.md)"),
+     "2.95 m); model 0.4.0 at 6 km/h: trench [2.75, 2.78) m, wall [0.95, 1.00) m; model 0.6.0: trench "
+     "[2.886, 2.905) m, the 1.0 m wall climbed (benchmarks/RESULTS.md: the shift is not traced)"),
     ("Contact laws", "every pair F = k d^n (1 + alpha d'), clipped at zero (Hunt-Crossley: no pull at "
      "separation, and a coefficient of restitution e of an impact at speed v set by alpha v alone, whatever the "
      "mass it stops); alpha from each pair's e at 1 m/s (rubber pad and tyre 0.8 from the rubber's loss factor, "
@@ -83,7 +85,7 @@ BUILT_IN_ASSUMPTIONS = (
      "c = 0.02 s/m", "assumed",
      "the paper names a Hertz-type law with damping and a slip-dependent friction; e, c and the stiffnesses "
      "are assumed (vehicle file); a linear law damped against a pad's mass (model 0.5.0) returned hull-scale "
-     "landings nearly elastically (the front idler at 0.87 over a 2.0 m trench; now 0.11, "
+     "landings nearly elastically (the front idler at 0.87 over a 2.0 m trench; now 0.09, "
      "benchmarks/nose_landing.py)"),
     ("Idler crank and tensioner", "the idler on a 0.4 m crank at 45 deg, held by a hydraulic cylinder on a gas "
      "accumulator (100 mm bore, 0.1 L charged to 3.1 MPa: 2.7e6 N/m, 24.4 kN) with a 9.5 mm orifice (5.6e4 N s/m "
