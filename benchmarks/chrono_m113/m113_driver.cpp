@@ -70,7 +70,7 @@ const char* USAGE =
     "usage: m113_driver --terrain FILE.obj|flat --speed-mps V (--distance-m D | --duration-s T) --out FILE.csv\n"
     "                   [--step-s 5e-4] [--sample-hz 500] [--settle-s 1.0] [--start-x -20] [--start-z 0.6]\n"
     "                   [--max-time-s T] [--chassis-collision none|primitives] [--friction 0.9]\n"
-    "                   [--terrain-young-pa 2e7] [--terrain-restitution 0.01] [--threads 1]\n"
+    "                   [--terrain-young-pa 2e7] [--terrain-restitution 0.01] [--mesh-sweep-m 0] [--threads 1]\n"
     "                   [--speed-gains KP,KI,KD] [--quiet]\n";
 
 /// Run options, all in SI units.
@@ -90,6 +90,7 @@ struct Options {
     double friction = 0.9;
     double terrain_young_pa = 2e7;
     double terrain_restitution = 0.01;
+    double mesh_sweep_m = 0.0;  // the mesh ground's collision sweep radius (RigidTerrain::AddPatch) [m]
     int threads = 1;
     double kp = 0.6, ki = 0.3, kd = 0.0;
     bool quiet = false;
@@ -156,6 +157,7 @@ Options parse_options(int argc, char* argv[]) {
     take("--friction", o.friction, true);
     take("--terrain-young-pa", o.terrain_young_pa, true);
     take("--terrain-restitution", o.terrain_restitution, true);
+    take("--mesh-sweep-m", o.mesh_sweep_m, false);
     double threads = o.threads;
     take("--threads", threads, true);
     o.threads = static_cast<int>(threads);
@@ -187,6 +189,8 @@ Options parse_options(int argc, char* argv[]) {
         bad_input("--chassis-collision must be none or primitives, not " + o.chassis_collision);
     if (o.terrain_restitution > 1)
         bad_input("--terrain-restitution must be at most 1");
+    if (o.mesh_sweep_m < 0)
+        bad_input("--mesh-sweep-m must not be negative");
     double ratio = 1.0 / (o.sample_hz * o.step_s);
     if (std::abs(ratio - std::round(ratio)) > 1e-6 || std::round(ratio) < 1)
         bad_input("--sample-hz must divide the step rate 1/--step-s into whole steps");
@@ -248,7 +252,7 @@ int main(int argc, char* argv[]) {
     if (o.terrain == "flat")
         terrain.AddPatch(ground_material, CSYSNORM, 4000.0, 20.0, 1.0, false, 1.0, false);
     else
-        terrain.AddPatch(ground_material, CSYSNORM, o.terrain, true, 0.0, false);
+        terrain.AddPatch(ground_material, CSYSNORM, o.terrain, true, o.mesh_sweep_m, false);
     terrain.Initialize();
 
     // Implicit Euler (linearised) with Chrono's Barzilai-Borwein solver, as Chrono's M113 demo runs SMC.
