@@ -47,6 +47,9 @@ from study.config.loader import load_run_file  # noqa: E402
 from study.shared.errors import EXIT_BAD_INPUT, EXIT_OK, EXIT_RUNTIME, InputError, Problem  # noqa: E402
 
 DRIVER_ENV = "CHRONO_M113_DRIVER"
+#: collision sweep radius of the exported mesh ground in Chrono [m]: with none, Chrono's M113 broke 1.1 s into
+#: settling on the flat OBJ (a shoe off its track); with 0.01 m it settles and drives (benchmarks/RESULTS.md)
+MESH_SWEEP_M = 0.01
 #: Chassis reference point (sprocket axles) ahead of the chassis centre of mass [m] (Chrono 10.0.0,
 #: M113_Chassis.cpp:38).
 REFERENCE_AHEAD_OF_COM_M = 2.006
@@ -79,6 +82,7 @@ class ChronoRun:
     chassis_collision: str = "primitives"
     obstacle_end_m: float | None = None
     extra_args: list[str] = field(default_factory=list)
+    mesh_sweep_m: float = MESH_SWEEP_M
 
     def run_up(self) -> float:
         """Run-up length [m]: the given one, or the distance to reach the speed at
@@ -110,7 +114,8 @@ def driver_command(driver: Path, run: ChronoRun, obj: Path, csv_path: Path) -> l
     command = [str(driver), "--terrain", str(obj), "--speed-mps", f"{run.speed_mps:.9g}",
                "--distance-m", f"{drive_m:.9g}", "--out", str(csv_path), "--step-s", f"{run.step_s:.9g}",
                "--sample-hz", f"{run.sample_rate_hz:.9g}", "--settle-s", f"{run.settle_s:.9g}",
-               "--start-x", f"{start_x:.9g}", "--chassis-collision", run.chassis_collision]
+               "--start-x", f"{start_x:.9g}", "--chassis-collision", run.chassis_collision,
+               "--mesh-sweep-m", f"{run.mesh_sweep_m:.9g}"]
     if run.max_time_s is not None:
         command += ["--max-time-s", f"{run.max_time_s:.9g}"]
     return command + list(run.extra_args)
