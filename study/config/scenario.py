@@ -110,11 +110,12 @@ def semantic_problems(run: _RunFields) -> list[tuple[str, str]]:
         problems.append(("terrain.position_m",
                          f"obstacle at {position:g} m lies beyond the end of the road ({run.terrain.length_m:g} m)"))
     vehicle = run.vehicle
-    if isinstance(vehicle, VehicleSpec):
-        from study.config.stance import obstacle_problems
+    if not isinstance(vehicle, VehicleSpec):
+        return problems
+    from study.config.stance import obstacle_problems
 
-        problems += obstacle_problems(run)
-    if isinstance(vehicle, VehicleSpec) and run.solver.contact == "general" and vehicle.contact.ground_friction_decay_spm:
+    problems += obstacle_problems(run)
+    if run.solver.contact == "general" and vehicle.contact.ground_friction_decay_spm:
         problems.append(("solver.contact",
                          f"the vehicle's contact.ground_friction_decay_spm is {vehicle.contact.ground_friction_decay_spm:g} "
                          "s/m, which Exudyn's GeneralContact cannot apply (one Coulomb coefficient per material pair): "

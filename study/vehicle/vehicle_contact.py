@@ -105,6 +105,8 @@ class VehicleContact:
         self._shoes(a, asm, index, spheres)
         # rims
         rims = asm.rim_list
+        self._row = index                                         # body id -> its row in the force vector
+        self._rim_of = {id(r.body): w for w, r in enumerate(rims)}  # body id -> its rim
         a["rim_body"] = np.array([index[id(r.body)] for r in rims], np.int64)
         a["rim_side"] = np.array([self._side(r.body, asm) for r in rims], np.int64)
         a["rim_geom"] = np.array([[r.radius_m, 0.5 * r.gap_m, r.disc_width_m, r.face_depth_m] for r in rims],
@@ -233,10 +235,8 @@ class VehicleContact:
         """The vertical load [N] each of ``bodies`` (rimmed wheels) carries from its contacts below its
         axle, of the last evaluation: its vertical contact force less that of contacts above its axle (a
         slack run of the track lying on it). Upward positive; the laws never pull, so never below zero."""
-        f, above = self.system_forces(), self.stats[len(self.law_names):]
-        rim_of = {int(b): w for w, b in enumerate(self.arrays["rim_body"])}
-        index = {id(b): i for i, b in enumerate(self.bodies)}
-        return np.array([f[b.ode2 + 2] - above[rim_of[index[id(b)]]] for b in bodies])
+        above = self.stats[len(self.law_names):]
+        return np.array([self.f[6 * self._row[id(b)] + 2] - above[self._rim_of[id(b)]] for b in bodies])
 
     def normal_force_by_law(self) -> dict[str, float]:
         """Summed normal force of each pair law in the last evaluation [N]."""
