@@ -4,7 +4,7 @@ Families (``--only`` picks some; every run goes through ``run_chrono.run_chrono`
 are the workbench's own ``run-study metrics``):
 
 - ``flat``: flat ground at 10 m/s for 10 s: static and mean wheel loads, speed hold;
-- ``half_round``: half-rounds of 0.10, 0.20, 0.25 m at 5, 10, 15, 20, 30, 40 km/h: y5 (the 30 Hz
+- ``half_round``: half-rounds of 0.10, 0.20, 0.25 m at 5, 10, 15, 20 km/h: y5 (the 30 Hz
   shock peak) against speed and the speed where it reaches 2.5 g, per height;
 - ``road``: ISO 8608 class C and D (seed 1, waviness 2, isotropic coherence over the M113's 2.159 m
   gauge) at five speeds each, 10 s from x = 0: weighted RMS and absorbed power against speed, the
@@ -40,7 +40,8 @@ SHOCK_LIMIT_MPS2 = 2.5 * G
 #: NRMM's random-terrain ride limit: 6 W absorbed power at the driver.
 POWER_LIMIT_W = 6.0
 HALF_ROUND_HEIGHTS_M = (0.10, 0.20, 0.25)
-HALF_ROUND_SPEEDS_KMH = (5, 10, 15, 20, 30, 40)
+#: 20 km/h is as fast as Chrono's M113 gets on a run-up of reasonable length (5.8 m/s after 12 s from rest)
+HALF_ROUND_SPEEDS_KMH = (5, 10, 15, 20)
 ROAD_SPEEDS_KMH = {"C": (20, 30, 40, 50, 60), "D": (10, 15, 20, 30, 40)}
 M113_TRACK_GAUGE_M = 2.159
 CROSSING_SPEED_KMH = 5.0
@@ -93,8 +94,12 @@ class Cases:
             for kmh in HALF_ROUND_SPEEDS_KMH:
                 s = self.run(f"half_round/h{height:.2f}_v{kmh}", ChronoRun(spec, kmh / 3.6, distance_m=end + PAST_OBSTACLE_M,
                                                                           obstacle_end_m=end))
-                rows.append((kmh, s.get("metrics", {}).get("shock_peak_mps2"), s.get("wall_per_simulated_s")))
-            table[f"{height:.2f}"] = {"rows": rows, "speed_at_2p5g_kmh": first_crossing(rows, SHOCK_LIMIT_MPS2)}
+                rows.append((kmh, s.get("metrics", {}).get("shock_peak_mps2"), s.get("wall_per_simulated_s"),
+                             s.get("mean_speed_mps")))
+            # the threshold on the speed each run held over the obstacle (Chrono's controller overshoots:
+            # 16.8-18.5 km/h at a 15 km/h target), the target where a run has none
+            held = sorted((mean * 3.6 if mean is not None else kmh, y5) for kmh, y5, _, mean in rows)
+            table[f"{height:.2f}"] = {"rows": rows, "speed_at_2p5g_kmh": first_crossing(held, SHOCK_LIMIT_MPS2)}
         return table
 
     def road(self) -> dict:
@@ -182,13 +187,16 @@ def markdown(results: dict) -> str:
                   f"| static wheel loads (L1..5, R1..5) | {', '.join(f'{v:.0f}' for v in loads)} N | |",
                   f"| mean speed, error | {fmt(s.get('mean_speed_mps'), 4)} m/s, {fmt(s.get('speed_error_pct'), 2)} % | "
                   f"{fmt(s.get('wall_per_simulated_s'))} |",
+                  f"| driveline power into the tracks, over the mean speed | {fmt(s.get('mean_sprocket_power_w'), 4)} W, "
+                  f"{fmt(s.get('sprocket_power_over_speed_n'), 4)} N | |",
                   f"| static CoM height | {fmt(s.get('static_com_z_m'), 4)} m | |", ""]
     if "half_round" in results:
-        lines += ["| half-round | speed km/h | y5 m/s^2 | wall s / sim s |", "|---|---|---|---|"]
+        lines += ["| half-round | target km/h | mean speed km/h | y5 m/s^2 | wall s / sim s |", "|---|---|---|---|---|"]
         for height, entry in results["half_round"].items():
-            for kmh, y5, wall in entry["rows"]:
-                lines.append(f"| {height} m | {kmh} | {fmt(y5)} | {fmt(wall)} |")
-            lines.append(f"| {height} m | 2.5 g speed | {fmt(entry['speed_at_2p5g_kmh'])} km/h | |")
+            for kmh, y5, wall, *speed in entry["rows"]:   # rows of older summaries have no speed
+                mean = speed[0] * 3.6 if speed and speed[0] is not None else None
+                lines.append(f"| {height} m | {kmh} | {fmt(mean)} | {fmt(y5)} | {fmt(wall)} |")
+            lines.append(f"| {height} m | 2.5 g speed (on the held speeds) | | {fmt(entry['speed_at_2p5g_kmh'])} km/h | |")
         lines.append("")
     if "road" in results:
         lines += ["| road | speed km/h | awz m/s^2 | av m/s^2 | absorbed power W | wall s / sim s |",

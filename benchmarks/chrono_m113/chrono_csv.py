@@ -123,6 +123,15 @@ def window_figures(record: DriverRecord, window: Window, target_speed_mps: float
     }
     for name in record.wheel_load_names():
         figures[f"mean_{name}"] = float(record.columns[name][part].mean())
+    sides = ("left", "right")
+    if all(f"sprocket_{q}_{side}_{u}" in record.columns for side in sides
+           for q, u in (("torque", "nm"), ("speed", "radps"))):
+        # the power the driveline puts into the tracks [W]; over the mean speed it is the tracks'
+        # whole resistance (rolling, internal losses, and the acceleration of a vehicle off its target)
+        power = sum(record.columns[f"sprocket_torque_{side}_nm"][part] * record.columns[f"sprocket_speed_{side}_radps"][part]
+                    for side in sides)
+        figures["mean_sprocket_power_w"] = float(power.mean())
+        figures["sprocket_power_over_speed_n"] = float(power.mean() / max(speed.mean(), 1e-9))
     return figures
 
 

@@ -4,7 +4,11 @@
 // build (Chrono core, Chrono::Vehicle and the M113 of its vehicle models library) and links nothing
 // else. It drives Chrono's own M113 (SMC contact, single-pin track shoes, every model parameter as
 // the model has it) on a rigid terrain, flat or a triangle mesh (OBJ), at a constant target speed,
-// and writes one CSV per run.
+// and writes one CSV per run. --terrain flat with --obstacle puts one obstacle on the flat ground as
+// collision primitives (Chrono's mesh ground is several times slower, and its M113 fell through the flat
+// OBJ mesh at 8 m/s): half_round:H,X a half cylinder of radius H whose foot is at x = X; wall:H,X a step up
+// of height H at x = X; trench:W,X,D a gap of width W and depth D whose near face is at x = X (the
+// workbench's terrain fields height_m / width_m, position_m, depth_m) [m].
 //
 // Frames: Chrono's ISO vehicle frame, x forward, y left, z up, the same axes as the workbench's road
 // (x along the road, y to the left, z up); metres, seconds, newtons, radians.
@@ -15,7 +19,9 @@
 // path follower on a straight line y = 0: a PI on throttle/brake and a proportional steering on the
 // look-ahead point). The CSV's time starts when driving starts. The run ends after --distance-m
 // driven (chassis reference point along x) or --duration-s of driving, whichever is given, or at
-// --max-time-s, or when the model fails.
+// --max-time-s, or when the model fails. With --clock-from-com-x X the duration counts from the first
+// instant the chassis centre of mass reaches x = X (the start of an evaluation window), not from the
+// start of driving: a vehicle that is slower or faster than its target still drives the whole window.
 //
 // CSV columns (one row per sample, --sample-hz):
 //   time_s                       driving time [s]
@@ -29,6 +35,9 @@
 //   pitch_rad, roll_rad          chassis attitude, ZYX Cardan angles; pitch positive nose down,
 //                                roll positive right side down (ISO 8855) [rad]
 //   throttle, braking            driver inputs [-]
+//   sprocket_torque_<side>_nm    driveline torque on each sprocket [N m]
+//   sprocket_speed_<side>_radps  each sprocket's angular speed [rad/s] (their product summed: the power
+//                                the driveline puts into the tracks, for the speed-hold comparison)
 //   load_wheel<i>_<side>_n       vertical (world z) contact force on road wheel i (1 = front) of
 //                                each side, from the track shoes, upward positive [N]
 //
@@ -71,11 +80,13 @@ const char* USAGE =
     "                   [--step-s 5e-4] [--sample-hz 500] [--settle-s 1.0] [--start-x -20] [--start-z 0.6]\n"
     "                   [--max-time-s T] [--chassis-collision none|primitives] [--friction 0.9]\n"
     "                   [--terrain-young-pa 2e7] [--terrain-restitution 0.01] [--mesh-sweep-m 0] [--threads 1]\n"
-    "                   [--speed-gains KP,KI,KD] [--quiet]\n";
+    "                   [--speed-gains KP,KI,KD] [--clock-from-com-x X] [--obstacle KIND:A,B[,C]] [--quiet]\n";
 
 /// Run options, all in SI units.
 struct Options {
     std::string terrain;
+    std::string obstacle_kind;      // --obstacle KIND:... on the flat patch; empty: none
+    std::vector<double> obstacle;   // its numbers [m]
     std::string out;
     double speed_mps = -1;
     double distance_m = -1;
@@ -86,6 +97,8 @@ struct Options {
     double start_x_m = -20;
     double start_z_m = 0.6;  // the track built at design: its lowest shoe face 0.58 m below the reference point
     double max_time_s = -1;
+    bool clock_from_com = false;  // --clock-from-com-x given: the duration counts from the CoM at x = clock_com_x_m
+    double clock_com_x_m = 0;
     std::string chassis_collision = "primitives";
     double friction = 0.9;
     double terrain_young_pa = 2e7;
@@ -153,7 +166,27 @@ Options parse_options(int argc, char* argv[]) {
     take("--start-x", o.start_x_m, false);
     take("--start-z", o.start_z_m, true);
     take("--max-time-s", o.max_time_s, true);
+    if (given.count("--clock-from-com-x")) {
+        take("--clock-from-com-x", o.clock_com_x_m, false);
+        o.clock_from_com = true;
+    }
     take_text("--chassis-collision", o.chassis_collision);
+    std::string obstacle;
+    take_text("--obstacle", obstacle);
+    if (!obstacle.empty()) {
+        auto colon = obstacle.find(':');
+        o.obstacle_kind = obstacle.substr(0, colon);
+        std::stringstream ss(colon == std::string::npos ? "" : obstacle.substr(colon + 1));
+        std::string part;
+        while (std::getline(ss, part, ','))
+            o.obstacle.push_back(parse_number("--obstacle", part));
+        const size_t need = o.obstacle_kind == "trench" ? 3 : 2;
+        if ((o.obstacle_kind != "half_round" && o.obstacle_kind != "wall" && o.obstacle_kind != "trench") ||
+            o.obstacle.size() != need)
+            bad_input("--obstacle must be half_round:H,X, wall:H,X or trench:W,X,D, not '" + obstacle + "'");
+        if (!(o.obstacle[0] > 0) || (need == 3 && !(o.obstacle[2] > 0)))
+            bad_input("--obstacle sizes must be positive: '" + obstacle + "'");
+    }
     take("--friction", o.friction, true);
     take("--terrain-young-pa", o.terrain_young_pa, true);
     take("--terrain-restitution", o.terrain_restitution, true);
@@ -185,6 +218,8 @@ Options parse_options(int argc, char* argv[]) {
         bad_input("give exactly one of --distance-m and --duration-s");
     if (o.settle_s < 0)
         bad_input("--settle-s must not be negative");
+    if (o.clock_from_com && !(o.duration_s > 0))
+        bad_input("--clock-from-com-x needs --duration-s");
     if (o.chassis_collision != "none" && o.chassis_collision != "primitives")
         bad_input("--chassis-collision must be none or primitives, not " + o.chassis_collision);
     if (o.terrain_restitution > 1)
@@ -194,6 +229,8 @@ Options parse_options(int argc, char* argv[]) {
     double ratio = 1.0 / (o.sample_hz * o.step_s);
     if (std::abs(ratio - std::round(ratio)) > 1e-6 || std::round(ratio) < 1)
         bad_input("--sample-hz must divide the step rate 1/--step-s into whole steps");
+    if (!o.obstacle_kind.empty() && o.terrain != "flat")
+        bad_input("--obstacle needs --terrain flat");
     if (o.terrain != "flat") {
         std::ifstream probe(o.terrain);
         if (!probe)
@@ -249,11 +286,36 @@ int main(int argc, char* argv[]) {
     ground_material->SetRestitution(static_cast<float>(o.terrain_restitution));
     ground_material->SetYoungModulus(static_cast<float>(o.terrain_young_pa));
     RigidTerrain terrain(sys);
-    if (o.terrain == "flat")
-        terrain.AddPatch(ground_material, CSYSNORM, 4000.0, 20.0, 1.0, false, 1.0, false);
-    else
+    const double half_length = 2000.0, road_width = 20.0;
+    // a box patch with its top face at height z from x0 to x1 [m]
+    auto box = [&](double x0, double x1, double z, double thickness) {
+        terrain.AddPatch(ground_material, ChCoordsys<>(ChVector3d(0.5 * (x0 + x1), 0, z), QUNIT), x1 - x0, road_width,
+                         thickness, false, 1.0, false);
+    };
+    if (o.terrain != "flat") {
         terrain.AddPatch(ground_material, CSYSNORM, o.terrain, true, o.mesh_sweep_m, false);
+    } else if (o.obstacle_kind == "trench") {
+        const double w = o.obstacle[0], x = o.obstacle[1], depth = o.obstacle[2];
+        box(-half_length, x, 0.0, 1.0);
+        box(x + w, half_length, 0.0, 1.0);
+        box(x - 0.5, x + w + 0.5, -depth, 1.0);  // the floor, under both edges
+    } else {
+        box(-half_length, half_length, 0.0, 1.0);
+        if (o.obstacle_kind == "wall")
+            box(o.obstacle[1], half_length, o.obstacle[0], o.obstacle[0] + 1.0);
+    }
     terrain.Initialize();
+    if (o.obstacle_kind == "half_round") {
+        // a fixed cylinder across the road, axis along y, centre on the ground (its lower half in the patch)
+        const double r = o.obstacle[0], x = o.obstacle[1] + r;
+        auto bump = chrono_types::make_shared<ChBody>();
+        bump->SetFixed(true);
+        bump->SetPos(ChVector3d(x, 0, 0));
+        bump->AddCollisionShape(chrono_types::make_shared<ChCollisionShapeCylinder>(ground_material, r, road_width),
+                                ChFrame<>(ChVector3d(0, 0, 0), QuatFromAngleX(CH_PI_2)));
+        bump->EnableCollision(true);
+        sys->AddBody(bump);
+    }
 
     // Implicit Euler (linearised) with Chrono's Barzilai-Borwein solver, as Chrono's M113 demo runs SMC.
     sys->SetSolverType(ChSolver::Type::BARZILAIBORWEIN);
@@ -277,7 +339,8 @@ int main(int argc, char* argv[]) {
         bad_input("--out: cannot write " + o.out);
     const size_t wheels = vehicle.GetTrackAssembly(LEFT)->GetNumTrackSuspensions();
     csv << "time_s,ax_mps2,ay_mps2,az_mps2,ax_avg_mps2,ay_avg_mps2,az_avg_mps2,x_m,y_m,z_m,com_x_m,com_z_m,"
-           "speed_mps,pitch_rad,roll_rad,throttle,braking";
+           "speed_mps,pitch_rad,roll_rad,throttle,braking,sprocket_torque_left_nm,sprocket_torque_right_nm,"
+           "sprocket_speed_left_radps,sprocket_speed_right_radps";
     for (const char* side : {"left", "right"})
         for (size_t i = 1; i <= wheels; i++)
             csv << ",load_wheel" << i << "_" << side << "_n";
@@ -308,6 +371,7 @@ int main(int argc, char* argv[]) {
     int exit_code = EXIT_DONE;
     std::string end_reason = "distance/duration reached";
     double max_x = -1e300;
+    double clock_t0 = -1;  // when the duration's clock started (driving time) [s]; -1 not yet
 
     while (true) {
         double t = sys->GetChTime();
@@ -324,7 +388,10 @@ int main(int argc, char* argv[]) {
         if (driving) {
             double drive_t = t - drive_t0;
             double driven = vehicle.GetPos().x() - drive_x0;
-            if ((o.distance_m > 0 && driven >= o.distance_m) || (o.duration_s > 0 && drive_t >= o.duration_s - 1e-9))
+            if (clock_t0 < 0 && (!o.clock_from_com || vehicle.GetChassisBody()->GetPos().x() >= o.clock_com_x_m))
+                clock_t0 = drive_t;
+            if ((o.distance_m > 0 && driven >= o.distance_m) ||
+                (o.duration_s > 0 && clock_t0 >= 0 && drive_t - clock_t0 >= o.duration_s - 1e-9))
                 break;
             if (o.max_time_s > 0 && drive_t >= o.max_time_s - 1e-9) {
                 exit_code = EXIT_HELD;
@@ -355,6 +422,9 @@ int main(int argc, char* argv[]) {
                 << a_avg.y() << "," << a_avg.z() << "," << p.x() << "," << p.y() << "," << p.z() << "," << com.x()
                 << "," << com.z() << "," << vehicle.GetSpeed() << "," << pitch << "," << roll << ","
                 << inputs.m_throttle << "," << inputs.m_braking;
+            auto driveline = vehicle.GetDriveline();
+            csv << "," << driveline->GetSprocketTorque(LEFT) << "," << driveline->GetSprocketTorque(RIGHT) << ","
+                << driveline->GetSprocketSpeed(LEFT) << "," << driveline->GetSprocketSpeed(RIGHT);
             for (int side = 0; side < 2; side++) {
                 auto track = vehicle.GetTrackAssembly(static_cast<VehicleSide>(side));
                 for (size_t i = 0; i < wheels; i++) {

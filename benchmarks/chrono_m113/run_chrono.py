@@ -55,9 +55,17 @@ MESH_SWEEP_M = 0.01
 REFERENCE_AHEAD_OF_COM_M = 2.006
 #: Track length behind the reference point plus the sprocket ahead of it [m]: the apron must hold it.
 VEHICLE_LENGTH_M = 4.205 + 0.3
-#: Acceleration assumed when sizing the run-up [m/s^2] (the M113's own, from rest, is measured by the
-#: flat run; a run-up too short shows as a speed error in summary.json).
-RUN_UP_ACCELERATION_MPS2 = 0.8
+#: Acceleration assumed when sizing the run-up [m/s^2]. Chrono's M113 from rest at full throttle on flat
+#: ground (measured): 97 % of 5, 10, 15, 20 km/h after 0.8, 3.6, 10.5, 34.6 m (its driveline gives 55-86 kW
+#: above 3 m/s); v^2 / (2 x 0.4) + 5 m is 6.2, 14.6, 26.7, 43.6 m. A run-up too short shows as a speed
+#: error in summary.json.
+RUN_UP_ACCELERATION_MPS2 = 0.4
+#: A centre of mass this far below the lowest point of the ground [m] fell through it: the run failed
+#: (the driver's own check sees a shoe off its track or a non-finite state, not a vehicle below the mesh).
+FELL_THROUGH_M = 1.0
+#: A duration run whose driving time exceeds this factor times the time the target speed would take
+#: (run-up and window) ends 'held': the vehicle never reached x = 0 or stalled in the window.
+HELD_FACTOR = 3.0
 STANDARD_GRAVITY_MPS2 = 9.81  # Chrono::Vehicle's default gravity (ChSystem: (0, 0, -9.81))
 #: Driver exit codes (m113_driver.cpp).
 DRIVER_DONE, DRIVER_FAILED, DRIVER_BAD_INPUT, DRIVER_HELD = 0, 1, 2, 3
@@ -68,7 +76,11 @@ class ChronoRun:
     """One run of the driver. ``terrain`` a workbench terrain spec; ``speed_mps`` target; exactly one of
     ``distance_m`` (centre of mass from x = 0) and ``duration_s`` (from x = 0); ``run_up_m`` flat ground
     the CoM starts behind x = 0 (None: sized from the speed); ``max_time_s`` driving-time limit of an
-    obstacle run (None: none); ``obstacle_end_m`` where an obstacle ends (crossing check)."""
+    obstacle run (None: none); ``obstacle_end_m`` where an obstacle ends (crossing check); ``ground``
+    "primitives" builds a flat road, a half-round, a wall or a trench (sharp edges) from Chrono's
+    collision primitives (:func:`primitive_ground`) and any other road from the exported mesh, "mesh"
+    the mesh always. On the mesh Chrono's M113 ran at 33 s of wall time per simulated second (7 on
+    primitives) and fell through the flat mesh 14 s into driving, at 8 m/s."""
 
     terrain: object
     speed_mps: float
@@ -83,6 +95,7 @@ class ChronoRun:
     obstacle_end_m: float | None = None
     extra_args: list[str] = field(default_factory=list)
     mesh_sweep_m: float = MESH_SWEEP_M
+    ground: str = "primitives"
 
     def run_up(self) -> float:
         """Run-up length [m]: the given one, or the distance to reach the speed at
@@ -108,17 +121,40 @@ def driver_command(driver: Path, run: ChronoRun, obj: Path, csv_path: Path) -> l
     run_up = run.run_up()
     start_x = -run_up + REFERENCE_AHEAD_OF_COM_M
     if run.distance_m is not None:
-        drive_m = run_up + run.distance_m + 0.5
-    else:
-        drive_m = run_up + run.speed_mps * run.duration_s * 1.05 + 2.0
-    command = [str(driver), "--terrain", str(obj), "--speed-mps", f"{run.speed_mps:.9g}",
-               "--distance-m", f"{drive_m:.9g}", "--out", str(csv_path), "--step-s", f"{run.step_s:.9g}",
+        end = ["--distance-m", f"{run_up + run.distance_m + 0.5:.9g}"]
+    else:   # the duration counts from the CoM at x = 0, whatever speed the vehicle reaches on its run-up
+        end = ["--duration-s", f"{run.duration_s + 1.0 / run.sample_rate_hz:.9g}", "--clock-from-com-x", "0"]
+    ground = primitive_ground(run.terrain) if run.ground == "primitives" else None
+    command = [str(driver), *(ground or ["--terrain", str(obj)]), "--speed-mps", f"{run.speed_mps:.9g}",
+               *end, "--out", str(csv_path), "--step-s", f"{run.step_s:.9g}",
                "--sample-hz", f"{run.sample_rate_hz:.9g}", "--settle-s", f"{run.settle_s:.9g}",
                "--start-x", f"{start_x:.9g}", "--chassis-collision", run.chassis_collision,
                "--mesh-sweep-m", f"{run.mesh_sweep_m:.9g}"]
-    if run.max_time_s is not None:
-        command += ["--max-time-s", f"{run.max_time_s:.9g}"]
+    max_time_s = run.max_time_s
+    if max_time_s is None and run.duration_s is not None:
+        # a vehicle that never reaches x = 0 ends 'held' instead of driving for ever
+        max_time_s = HELD_FACTOR * (run_up / run.speed_mps + run.duration_s) + 10.0
+    if max_time_s is not None:
+        command += ["--max-time-s", f"{max_time_s:.9g}"]
     return command + list(run.extra_args)
+
+
+def primitive_ground(terrain) -> list[str] | None:
+    """The driver's ground arguments for a road Chrono builds from collision primitives on its flat patch
+    (``--terrain flat`` and ``--obstacle KIND:...`` in the workbench's terrain fields): flat ground, a
+    half-round, a wall or a trench with sharp edges; None for any other road (the exported mesh)."""
+    kind = getattr(terrain, "type", None)
+    if kind == "flat":
+        return ["--terrain", "flat"]
+    if kind == "half_round":
+        obstacle = f"half_round:{terrain.height_m:.9g},{terrain.position_m:.9g}"
+    elif kind == "wall" and terrain.edge_radius_m == 0:
+        obstacle = f"wall:{terrain.height_m:.9g},{terrain.position_m:.9g}"
+    elif kind == "trench" and terrain.edge_radius_m == 0:
+        obstacle = f"trench:{terrain.width_m:.9g},{terrain.position_m:.9g},{terrain.depth_m:.9g}"
+    else:
+        return None
+    return ["--terrain", "flat", "--obstacle", obstacle]
 
 
 def parse_wall_time(log: str) -> dict[str, float]:
@@ -152,9 +188,12 @@ def run_chrono(run: ChronoRun, out: Path, driver: Path) -> dict:
     """Run ``run`` into folder ``out``; returns (and writes) summary.json's content. The road, the driver's
     CSV and log stay in ``out`` whatever the outcome."""
     out.mkdir(parents=True, exist_ok=True)
+    if run.ground not in ("primitives", "mesh"):
+        raise InputError(Problem("<run>", 0, 0, "ground", f"'primitives' or 'mesh', not {run.ground!r}"))
     terrain = build_for_m113(run.terrain, apron_m=run.run_up() + VEHICLE_LENGTH_M + 5.0)
     obj = out / "ground.obj"
     write_obj(terrain, obj)
+    lowest_ground_z = float(terrain.mesh.points[:, 2].min())
     csv_path = out / "chrono.csv"
     command = driver_command(driver, run, obj, csv_path)
     started = time.monotonic()
@@ -166,8 +205,15 @@ def run_chrono(run: ChronoRun, out: Path, driver: Path) -> dict:
     if done.returncode == DRIVER_BAD_INPUT:
         raise InputError(Problem(str(driver), 0, 0, "driver arguments", done.stderr.strip()))
     summary["status"] = {DRIVER_DONE: "completed", DRIVER_HELD: "held (time limit)"}.get(done.returncode, "failed")
-    if done.returncode in (DRIVER_DONE, DRIVER_HELD):
-        record = read_driver_csv(csv_path)
+    record = read_driver_csv(csv_path) if done.returncode in (DRIVER_DONE, DRIVER_HELD) else None
+    if record is not None and record.columns["com_z_m"].min() < lowest_ground_z - FELL_THROUGH_M:
+        i = int(record.columns["com_z_m"].argmin())
+        summary["status"] = "failed"
+        summary["failure"] = (f"fell through the ground: centre of mass at z = {record.columns['com_z_m'][i]:.3g} m "
+                              f"at t = {record.time_s[i]:.4g} s, x = {record.columns['com_x_m'][i]:.4g} m "
+                              f"(lowest ground {lowest_ground_z:.3g} m)")
+        record = None
+    if record is not None:
         summary.update(static_state(record))
         if "vehicle_mass_kg" in summary:
             weight = summary["vehicle_mass_kg"] * STANDARD_GRAVITY_MPS2

@@ -17,7 +17,7 @@ from study.metrics.weighting import analog_response
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks" / "chrono_m113"))
 from chrono_csv import TRACK_REAR_BEHIND_REFERENCE_M, DriverRecord, crossing  # noqa: E402
 from export_terrain import build_for_m113, main as export_main, terrain_from_block, write_obj  # noqa: E402
-from run_chrono import REFERENCE_AHEAD_OF_COM_M, ChronoRun, run_chrono  # noqa: E402
+from run_chrono import REFERENCE_AHEAD_OF_COM_M, ChronoRun, primitive_ground, run_chrono  # noqa: E402
 
 
 def _read_obj(path: Path) -> tuple[np.ndarray, np.ndarray]:
@@ -53,19 +53,25 @@ def test_export_refuses_a_bad_terrain_block_with_exit_2(tmp_path, capsys):
     assert not (tmp_path / "x.obj").exists()
 
 
-#: A stand-in for m113_driver: drives the chassis reference point from --start-x at exactly
-#: --speed-mps, seat az = A sin(2 pi f t) once the centre of mass is past x = 0 (zero before), static
-#: wheel loads summing to the weight; prints the driver's closing lines.
+#: A stand-in for m113_driver: drives the chassis reference point from --start-x at --speed-mps times
+#: its own option --speed-factor (default 1), seat az = A sin(2 pi f t) once the centre of mass is past
+#: x = 0 (zero before), static wheel loads summing to the weight; ends as the driver does (--distance-m
+#: driven, or --duration-s from the CoM at --clock-from-com-x); prints the driver's closing lines.
 FAKE_DRIVER = textwrap.dedent('''\
     #!{python}
     import math, sys
     args = dict(zip(sys.argv[1::2], sys.argv[2::2]))
-    v, x0, d = float(args["--speed-mps"]), float(args["--start-x"]), float(args["--distance-m"])
+    v, x0 = float(args["--speed-mps"]) * float(args.get("--speed-factor", 1.0)), float(args["--start-x"])
     fs, ahead = float(args["--sample-hz"]), {ahead}
+    if "--distance-m" in args:
+        d = float(args["--distance-m"])
+    else:   # the clock starts when the CoM reaches x = X
+        d = v * float(args["--duration-s"]) + float(args["--clock-from-com-x"]) + ahead - x0
     mass = 11000.0
     wheels = ["load_wheel%d_%s_n" % (i, s) for s in ("left", "right") for i in range(1, 6)]
     with open(args["--out"], "w") as out:
         out.write("time_s,ax_mps2,ay_mps2,az_mps2,x_m,y_m,z_m,com_x_m,com_z_m,speed_mps,pitch_rad,roll_rad,"
+                  "sprocket_torque_left_nm,sprocket_torque_right_nm,sprocket_speed_left_radps,sprocket_speed_right_radps,"
                   + ",".join(wheels) + "\\n")
         n = int(d / v * fs) + 1
         for k in range(n):
@@ -74,7 +80,9 @@ FAKE_DRIVER = textwrap.dedent('''\
             com = x - ahead
             az = 2.0 * math.sin(2 * math.pi * 6.0 * t) if com >= 0 else 0.0
             loads = [mass * 9.81 / 10] * 10
-            out.write(",".join("%.9g" % c for c in [t, 0, 0, az, x, 0, 0.6, com, 1.0, v, 0, 0] + loads) + "\\n")
+            drive = [1000.0, 1000.0, v / 0.25, v / 0.25]   # 1 kN m on sprockets of 0.25 m pitch radius
+            com_z = 1.0 if t < float(args.get("--fall-after-s", 1e9)) else 1.0 - 9.81 * t   # its own option
+            out.write(",".join("%.9g" % c for c in [t, 0, 0, az, x, 0, 0.6, com, com_z, v, 0, 0] + drive + loads) + "\\n")
     print("M113 (stand-in): mass %g kg, 63+64 shoes" % mass)
     print("wall time: %g s for %g s simulated (settling included): %g s per simulated s; "
           "driving alone %g s per simulated s" % (2.0, d / v + 1, 2.0 / (d / v + 1), 0.1))
@@ -97,12 +105,51 @@ def test_a_road_run_is_measured_on_the_workbench_stretch(tmp_path, fake_driver):
     assert summary["window_s"] == pytest.approx(4.0, abs=2 / 500)
     assert summary["speed_error_pct"] == pytest.approx(0.0, abs=1e-6)
     assert summary["static_load_error_pct"] == pytest.approx(0.0, abs=1e-6)
+    assert summary["sprocket_power_over_speed_n"] == pytest.approx(2 * 1000.0 / 0.25)  # the tracks' resistance
     assert summary["wall_per_simulated_s"] > 0
     # A 6 Hz sine of amplitude 2 m/s^2 from the window start: its Wk-weighted RMS is 2/sqrt(2) |Wk(6 Hz)|,
     # less the filters' onset transient (0.5 % over 4 s); evaluated from t = 0 instead of the window
     # start, the 1.5 s of silent run-up would lower it by 15 %.
     awz = json.loads((tmp_path / "run" / "metrics.json").read_text())["awz_mps2"]
     assert awz == pytest.approx(2 / math.sqrt(2) * abs(analog_response("Wk", 6.0)), rel=0.02)
+
+
+def test_a_vehicle_faster_than_its_target_still_drives_the_whole_window(tmp_path, fake_driver):
+    """The duration counts from the CoM at x = 0 (the driver's --clock-from-com-x), not from a distance
+    sized by the target speed: Chrono's M113 overshot 18 km/h to 25.6 km/h on flat ground, and a window
+    sized by the target ended 0.22 s short."""
+    spec = terrain_from_block({"type": "flat", "length_m": 100.0})
+    run = ChronoRun(spec, 5.0, duration_s=3.0, run_up_m=15.0, extra_args=["--speed-factor", "1.42"])
+    summary = run_chrono(run, tmp_path / "run", fake_driver)
+    assert "window_error" not in summary
+    assert summary["window_s"] == pytest.approx(3.0, abs=2 / 500)
+    assert summary["speed_error_pct"] == pytest.approx(42.0, abs=0.1)
+    assert "--max-time-s" in summary["command"]      # a vehicle that never reaches x = 0 cannot run for ever
+
+
+def test_a_vehicle_that_falls_through_the_mesh_is_a_failed_run(tmp_path, fake_driver):
+    """Chrono's M113 fell through the flat OBJ mesh 14 s into driving and the driver ended 'done': the
+    glue calls such a run failed, says where, and measures nothing from it."""
+    spec = terrain_from_block({"type": "flat", "length_m": 100.0})
+    run = ChronoRun(spec, 10.0, duration_s=4.0, run_up_m=15.0, extra_args=["--fall-after-s", "2.0"])
+    summary = run_chrono(run, tmp_path / "run", fake_driver)
+    assert summary["status"] == "failed" and "fell through the ground" in summary["failure"]
+    assert "metrics" not in summary and not (tmp_path / "run" / "metrics.json").exists()
+
+
+def test_obstacles_on_flat_ground_go_to_chrono_as_primitives_in_the_workbench_fields():
+    """The driver's --obstacle takes the workbench's own fields (size, position of the near foot or face,
+    depth), so both engines meet the obstacle at the same x; a road or a rounded edge needs the mesh."""
+    def ground(block):
+        return primitive_ground(terrain_from_block({"length_m": 40.0, **block}))
+
+    assert ground({"type": "flat"}) == ["--terrain", "flat"]
+    assert ground({"type": "half_round", "height_m": 0.2, "position_m": 7.0}) == [
+        "--terrain", "flat", "--obstacle", "half_round:0.2,7"]
+    assert ground({"type": "wall", "height_m": 0.61, "position_m": 7.0})[-1] == "wall:0.61,7"
+    assert ground({"type": "trench", "width_m": 1.68, "depth_m": 2.0, "position_m": 7.0})[-1] == "trench:1.68,7,2"
+    assert ground({"type": "wall", "height_m": 0.6, "position_m": 7.0, "edge_radius_m": 0.05}) is None
+    assert ground({"type": "iso8608", "road_class": "C", "lead_in_m": 5.0}) is None
 
 
 def test_crossing_needs_the_rear_of_the_track_past_the_obstacle_and_motion():
