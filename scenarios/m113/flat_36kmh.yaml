@@ -16,3 +16,7 @@ settle_s: 4.0                    # the M113 settles slower than the reference ve
                                  # hull's bounce decays by about 0.6 a 0.4 s cycle (ground reaction 0.87 of the weight
                                  # at 1 s, 1.021 at 3 s, within 1.5 % from 3.8 s on)
 sample_rate_hz: 500.0
+solver:
+  step_size_s: 8.333333333333333e-5  # 1/12000 s: the M113's pins (Chrono's 3.5e7 N/m track bushings) and its sprocket
+                                     # under the track's 120 kN need a quarter of the default step
+                                     # (scenarios/vehicles/m113.yaml, track.pin_stiffness_npm)

@@ -103,15 +103,23 @@ track:
                                  # 0.147 m (Chrono's gear profiles are 0.225 m apart, its cylinders span 0.048-0.143 m)
   lane_lateral_m: 0.058          # [derived] Chrono's double wheel: discs at +-(0.181 + 0.051) / 4
   gauge_m: 2.159                 # [published: Chrono M113_Vehicle track_offset 1.0795 m a side]
-  pin_stiffness_npm: 1.0e7       # [assumed] as the reference vehicle (explicit step limit: study/vehicle/stability.py;
-                                 # Chrono's optional track bushings K_lin = 3.5e7 N/m would need a smaller step)
-  pin_damping_nspm: 1810.0       # [derived] the reference vehicle's pin damping ratio 0.067 on an 18.02 kg shoe
+  pin_stiffness_npm: 3.5e7       # [published: Chrono M113_TrackAssemblySinglePin's optional track bushings K_lin; its
+                                 # default pins are rigid joints] Runs at 1/12000 s, as scenarios/m113/ set it (shoe
+                                 # pitch h omega 2.15 at 1/3000 s, 1.07 at 1/6000 s, where the contact forces on the
+                                 # sprocket still swung by 190 kN from one step to the next under the track's tension;
+                                 # none at 1/12000 s). At the reference vehicle's 1e7 N/m the
+                                 # tensioner's 120 kN stretched each pin 12 mm, and that stretch energy (720 J a pin),
+                                 # let go as the sprocket's teeth take the tension, cost 35 kN of track resistance at
+                                 # 3 m/s (1.6e8 N/m: 14 kN; Chrono's rigid pins about 11 kN; benchmarks/RESULTS.md)
+  pin_damping_nspm: 3386.0       # [derived] the reference vehicle's pin damping ratio 0.067 on an 18.02 kg shoe:
+                                 # 0.0674 x 2 sqrt(3.5e7 x 18.02) (1810 N s/m at 1e7 N/m)
   pin_tilt_stiffness_nmprad: 2.0e5  # [assumed] as the reference vehicle
   pin_tilt_damping_nmsprad: 50.0 # [assumed] as the reference vehicle
   pin_bend_stiffness_nmprad: 0.0 # [published: Chrono's shoes turn freely on their pins by default
                                  # (m_use_track_RSDA false); its optional RSDA would add 1000 N m/rad]
-  pin_bend_damping_nmsprad: 10.0 # [assumed] the optional RSDA's c = 10 N m s/rad kept as the only damping of
-                                 # the shoes' flapping about their pins
+  pin_bend_damping_nmsprad: 0.0  # [published: as the stiffness, Chrono's default has no RSDA] (its optional c = 10
+                                 # N m s/rad, kept in model 0.6.0, cost 3-4 kN of track resistance at 7.5 m/s: the
+                                 # shoes turn 36 deg on and off each wheel and sprocket)
 bushings:
   translational_stiffness_npm: 3.5e7  # [published: Chrono's optional M113 suspension bushings K_lin] (the reference
                                       # vehicle's 1e8 N/m rocks the 75 kg arm at h omega 2.5 at 1/3000 s)

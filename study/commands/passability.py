@@ -2,7 +2,9 @@
 
 Without ``--verify`` only the formulas (instant). With ``--verify`` each limit is bracketed by
 simulations of the full model at 6 km/h (bisection on trench width and on wall height down to
-``--tolerance-m``, 0.05 m by default): several minutes per simulation.
+``--tolerance-m``, 0.05 m by default): several minutes per simulation, on ground of the ``--friction``
+given, at the solver step ``--step-s`` (a vehicle with stiffer elements than the reference vehicle's
+needs a smaller one: the M113 runs at 1/12000 s).
 """
 from __future__ import annotations
 
@@ -12,6 +14,7 @@ import sys
 import tempfile
 
 from study.config.loader import load_vehicle
+from study.config.solver import SolverSettings
 from study.config.vehicle import MAX_FRICTION
 from study.shared.errors import InputError, Problem
 from study.shared.files import check_output_file, write_text
@@ -25,6 +28,8 @@ MIN_FRICTION = 0.01
 #: Narrowest and widest bracket --tolerance-m may ask for [m]: each halving of the 0.6 m starting
 #: bracket is one simulation of minutes (1 mm: ten of them).
 MIN_TOLERANCE_M, MAX_TOLERANCE_M = 0.001, 1.0
+#: Longest --step-s [s], the solver block's own bound (study.config.solver.SolverSettings.step_size_s)
+MAX_STEP_S = 2e-3
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -33,6 +38,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="bracket both limits by simulation at 6 km/h (slow: minutes per run)")
     parser.add_argument("--tolerance-m", type=float, default=0.05, help="bracket width of --verify [m]")
     parser.add_argument("--friction", type=float, default=0.9, help="shoe/ground friction coefficient [-]")
+    parser.add_argument("--step-s", type=float, default=SolverSettings.model_fields["step_size_s"].default,
+                        help="solver step of --verify's runs [s] (default 1/3000; the M113 needs 1/12000)")
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
     parser.add_argument("--out", metavar="FILE", help="also write the JSON to FILE (e.g. STUDY_DIR/passability.json)")
 
@@ -47,12 +54,16 @@ def run(args: argparse.Namespace) -> int:
     if not MIN_FRICTION <= args.friction <= MAX_FRICTION:
         raise InputError(Problem("--friction", 0, 0, "friction",
                                  f"must be at least {MIN_FRICTION:g} and at most {MAX_FRICTION:g} (got {args.friction})"))
+    if not 0 < args.step_s <= MAX_STEP_S:  # NaN fails too
+        raise InputError(Problem("--step-s", 0, 0, "step_s",
+                                 f"must be greater than 0 and at most {MAX_STEP_S:g} s (got {args.step_s})"))
     if args.out:
         check_output_file(args.out)
     spec = load_vehicle(args.vehicle)
     result = passability(spec, args.friction)
     if args.verify:
-        result["trench"]["verification"], result["wall"]["verification"] = _verify(spec, result, args.tolerance_m)
+        result["trench"]["verification"], result["wall"]["verification"] = _verify(
+            spec, result, args.tolerance_m, args.friction, args.step_s)
         for kind in ("trench", "wall"):
             v = result[kind]["verification"]
             result[kind]["simulated_limit_m"] = v["passed_m"] if v["status"] == "bracketed" else None
@@ -66,7 +77,7 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _verify(spec, result, tolerance_m):
+def _verify(spec, result, tolerance_m, friction, step_s):
     from study.config.scenario import RunScenario
     from study.answers.passability import verify_limit
     from study.run.simulate import simulate
@@ -74,8 +85,9 @@ def _verify(spec, result, tolerance_m):
     log = lambda m: print(m, file=sys.stderr)  # noqa: E731
     with tempfile.TemporaryDirectory(prefix="passability-settled-") as settled:  # the runs share one settled state
         def passes(terrain):
-            scenario = RunScenario(vehicle=spec, terrain=terrain, speed_kmh=VERIFY_SPEED_KMH, distance_m=DRIVE_M,
-                                   name="passability")
+            scenario = RunScenario(vehicle=spec, terrain={**terrain, "friction_static": friction},
+                                   speed_kmh=VERIFY_SPEED_KMH, distance_m=DRIVE_M, name="passability",
+                                   solver={"step_size_s": step_s})
             return simulate(scenario, settled_dir=settled).outcome == "completed"
 
         static = result["trench"]["static_method_m"]

@@ -18,6 +18,9 @@ M113 = Path(__file__).resolve().parents[2] / "scenarios" / "vehicles" / "m113.ya
 #: 0.5.0, ground friction 0.9: 0.979-1.023 from 3.3 s on, within 1.5 % from 3.8 s; 0.87 at 1 s, the
 #: settling hull still bouncing)
 SETTLE_S = 4.0
+#: the M113's step [s]: its pins (3.5e7 N/m) and its sprocket under the track's tension need a quarter of
+#: the default (as scenarios/m113/ set it)
+STEP_S = 1.0 / 12000.0
 
 
 @pytest.fixture(scope="module")
@@ -25,7 +28,7 @@ def settled():
     doc = YAML(typ="safe").load(M113.read_text())
     terrain = {"type": "flat", "length_m": 60.0, "friction_static": 0.8}  # as scenarios/m113/flat_36kmh.yaml
     sc = RunScenario.model_validate(dict(vehicle=doc, terrain=terrain, speed_kmh=1.0, duration_s=0.01,
-                                         settle_s=SETTLE_S))
+                                         settle_s=SETTLE_S, solver={"step_size_s": STEP_S}))
     return sc.vehicle, simulate(sc)
 
 
@@ -33,7 +36,7 @@ def settled():
 def test_static_loads_balance_the_weight(settled):
     """The ground carries the weight within 2 % (the hull's bounce left after settling); the road-wheel
     loads add the track's tension where it bends round the end wheels, so they sum to more than the
-    weight (2.36 times at the 120 kN of model 0.6.0's pretensioned track), the front wheel's most."""
+    weight (2.34 times at the 117 kN of the pretensioned track), the front wheel's most."""
     spec, run = settled
     assert run.outcome == "completed", run.reason
     st = run.summary["static"]
@@ -47,9 +50,9 @@ def test_static_loads_balance_the_weight(settled):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="model 0.6.0: at the 120 kN track tension Chrono's tensioner force gives, "
-                   "the contact forces on the sprocket teeth jitter by several times the weight between steps "
-                   "(measured -2.1 at the end of settling); issue #29")
+@pytest.mark.xfail(strict=True, reason="at the 120 kN track tension Chrono's tensioner force gives, contact forces "
+                   "swing from one step to the next: at 1/6000 s the sprocket's by 187 kN (the figure read -1.03 "
+                   "and 3.37), at 1/12000 s the idler's pads' by 17.5 kN (1.106); issue #29")
 def test_the_track_carries_every_other_body(settled):
     """The track carries every other body's weight: the vertical contact force on all bodies but the
     shoes over their weight is 1 at rest whatever the tension (4 %: the jitter of the tooth contacts)."""

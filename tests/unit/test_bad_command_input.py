@@ -95,7 +95,8 @@ def test_simulate_duration_is_checked_like_the_file_value(tmp_path, capsys, monk
     assert code == 2 and "--duration-s" in err and message in err, err
 
 
-@pytest.mark.parametrize("args", [["--friction", "nan"], ["--friction", "1e9"], ["--tolerance-m", "nan"]])
+@pytest.mark.parametrize("args", [["--friction", "nan"], ["--friction", "1e9"], ["--tolerance-m", "nan"],
+                                  ["--step-s", "nan"], ["--step-s", "0.01"]])
 def test_passability_numbers_are_bounded(capsys, args):
     code, err = _cli(["passability", VEHICLE, *args], capsys)
     assert code == 2 and args[0] in err and "at most" in err
