@@ -95,6 +95,13 @@ BUILT_IN_ASSUMPTIONS = (
      "Control 26); the values are not the paper's vehicle's; the orifice is linearised and the relief valve "
      "of a real tensioner is not modelled; a vehicle file may put the idler on a carrier sliding along x "
      "instead (idler.mount: carrier, the M113's as Chrono models it)"),
+    ("Sprocket teeth and the ground", "the sprocket's teeth touch the track's pins only; the sprocket meets "
+     "the ground through the track wrapped round it (no tooth/ground contact, model 0.6.1)", "assumed",
+     "the model's sphere teeth reach 5 cm beyond the shoes' ground face (the reference vehicle's to 0.379 m "
+     "from the axle, its shoes' face 0.330 m), where a real tooth ends inside the track; with a tooth/ground "
+     "contact (model 0.6.0) they struck through it: 0.7 MN at the 0.8 m wall, 0.51 MN on the M113's front "
+     "sprocket over a 0.2 m half-round (y5 127.6 against 31.8 m/s² without it); the reference path "
+     "(GeneralContact) keeps the contact"),
     ("Contact damping cap", "each pair's damping (Hunt-Crossley's alpha F) and its regularised friction "
      "(mu F / v_reg) stop growing at 0.5 m / h of the lightest body share they act on (a pad's 5.5 kg: "
      "8.3e3 N s/m at h = 1/3000 s), so that the explicit step holds them", "numerical",

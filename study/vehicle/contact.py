@@ -35,8 +35,16 @@ idler's crank on its hydraulic tensioner (:mod:`study.vehicle.idler`), the track
 - pin/tooth: linear, ``tooth_stiffness_npm``, e ``tooth_restitution``, no friction;
 - hull/ground: linear, ``hull_stiffness_npm``, e ``hull_restitution``, Coulomb ``hull_friction``;
 - bump stop: linear, ``bump_stop_stiffness_npm``, e ``bump_stop_restitution``;
-- pins, teeth and horns on the ground (rare: an obstacle's edge): the pin or tooth sphere's own
-  stiffness (2 ``tooth_stiffness_npm``) and restitution, the horn the pad's ground law.
+- pins and horns on the ground (rare: an obstacle's edge): the pin sphere's own stiffness
+  (2 ``tooth_stiffness_npm``) and restitution, the horn the pad's ground law;
+- the sprocket's teeth never touch the ground: a sprocket meets the ground only through the track
+  wrapped round it. Sphere teeth fill the gap between two pins only by reaching beyond the shoes'
+  ground face (the M113's to 0.346 m from the axle, its shoes' face 0.279 m; the reference vehicle's
+  0.379 against 0.330 m), so with a tooth/ground pair (model 0.6.0) the teeth struck through the track:
+  0.51 MN on the M113's front sprocket as it pitched 0.17 rad over a 0.2 m half-round at 5 km/h (y5 of
+  127.6 m/s^2 at the driver, 31.8 without the pair; Chrono's M113, whose teeth end at 0.2605 m, 11.2),
+  0.7 MN on the reference vehicle's rear sprocket at the 0.8 m wall. The reference path still has them
+  (GeneralContact cannot part the teeth's ground contact from their pin contact).
 Friction is regularised below ``solver.friction_regularisation_mps`` (F = mu N v / v_reg there).
 
 **The reference path** (``contact: general``, Exudyn's ``GeneralContact``; :func:`linear_laws`,
@@ -260,11 +268,6 @@ def hertz_coefficient(tangent_stiffness_npm: float, load_n: float, exponent: flo
     return load_n / depth ** exponent
 
 
-#: tooth spheres of one sprocket that may strike the ground at once (two adjacent teeth on each of its two
-#: rings): the tooth/ground pair's damping cap takes this share of the sprocket's mass, the body the tooth
-#: is on (numerical, as :data:`DAMPING_STEP_LIMIT`)
-TEETH_ON_GROUND = 4
-
 #: the explicit step holds a damper c on a mass m while h c / m stays below 2 (velocity Verlet, pure
 #: damping); the compiled path's damping coefficient of a pair, and its regularised friction's, stop
 #: growing at this h c / m of the lightest body share it acts on: a pad between a rim and the ground
@@ -322,7 +325,5 @@ def pair_laws(spec: VehicleSpec) -> dict[str, PairLaw]:
         "horn/ground": PairLaw(c.ground_stiffness_npm, n_g, alpha(c.ground_restitution), 1.0,
                                c.ground_friction_decay_spm, True, pad),
         "pin/ground": PairLaw(steel_k, 1.0, alpha(c.tooth_restitution), 1.0, c.ground_friction_decay_spm, True, pin),
-        "tooth/ground": PairLaw(steel_k, 1.0, alpha(c.tooth_restitution), c.wheel_friction,
-                                light_mass_kg=spec.sprocket.mass_kg / TEETH_ON_GROUND),
         "pad/pad": PairLaw(c.ground_stiffness_npm, 1.0, alpha(c.ground_restitution), 0.0, light_mass_kg=pad),
     }

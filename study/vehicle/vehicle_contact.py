@@ -22,10 +22,10 @@ from study.vehicle.exu import exu, items
 
 #: the kernel's law rows, in order (:func:`study.vehicle.contact.pair_laws` names)
 LAW_NAMES = ("pad/ground", "pad/wheel", "horn/wheel", "pin/tooth", "hull/ground", "bump stop", "horn/ground",
-             "pin/ground", "tooth/ground", "pad/pad")
-#: the law a sphere of each material has on the ground (materials not listed never touch it)
-GROUND_LAW = {PAD: "pad/ground", HORN: "horn/ground", PIN: "pin/ground", TOOTH: "tooth/ground",
-              HULL: "hull/ground"}
+             "pin/ground", "pad/pad")
+#: the law a sphere of each material has on the ground (materials not listed never touch it: the sprocket's
+#: teeth meet the ground only through the track, study.vehicle.contact)
+GROUND_LAW = {PAD: "pad/ground", HORN: "horn/ground", PIN: "pin/ground", HULL: "hull/ground"}
 #: length of the ground's bins [m]: the highest ground in each (a body above it skips the ground
 #: test) and the first station at or after its start (where a sphere's station scan begins)
 GROUND_BIN_M = 0.25

@@ -121,13 +121,20 @@ def test_the_compiled_paths_damping_keeps_the_explicit_step_stable(spec):
         assert h * laws[name].alpha * 10 * static_pad_load_n(spec) / pad_share < 1.0, name
 
 
-def test_a_sprocket_tooth_on_the_ground_is_damped_against_the_sprocket_not_a_pin(spec):
-    """The damping cap of each pair is set by the lightest body the pair acts on: a tooth striking the
-    ground moves the sprocket (its mass shared by the teeth that may touch at once), not a shoe's pin;
-    a pin on the ground moves its shoe."""
-    from study.vehicle.contact import TEETH_ON_GROUND, linear_laws, pair_laws
+@pytest.mark.parametrize("vehicle", ["reference.yaml", "m113.yaml"])
+def test_the_sprockets_teeth_meet_the_ground_only_through_the_track(vehicle):
+    """Sphere teeth fill the gap between two seated pins only by reaching beyond the shoes' ground face
+    (a real tooth ends inside the track), so the compiled path has no tooth/ground pair: a sprocket
+    meets the ground through its track's pads and pins. A pin on the ground moves its shoe."""
+    from study.vehicle.contact import TOOTH
+    from study.vehicle.vehicle_contact import GROUND_LAW, LAW_NAMES
 
+    spec = VehicleSpec.model_validate(YAML(typ="safe").load((REFERENCE.parent / vehicle).read_text()))
+    sp = spec.sprocket
+    tooth_reach = max(spec.sprocket_pitch_radius_m + sp.tooth_radius_m,
+                      spec.sprocket_pitch_radius_m + sp.tooth_tip_height_m + sp.tooth_tip_radius_ratio * sp.tooth_radius_m)
+    shoe_face = spec.sprocket_pitch_radius_m + spec.track.pad_radius_m
+    assert tooth_reach > shoe_face + 0.005                    # the teeth would strike through the track
     laws, m = pair_laws(spec), linear_laws(spec).effective_mass_kg
-    assert laws["tooth/ground"].light_mass_kg == pytest.approx(spec.sprocket.mass_kg / TEETH_ON_GROUND)
-    assert laws["tooth/ground"].light_mass_kg > 5 * laws["pin/ground"].light_mass_kg
+    assert "tooth/ground" not in laws and "tooth/ground" not in LAW_NAMES and TOOTH not in GROUND_LAW
     assert laws["pin/ground"].light_mass_kg == laws["pin/tooth"].light_mass_kg == m["pin/tooth"]
