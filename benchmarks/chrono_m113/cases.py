@@ -14,6 +14,10 @@ are the workbench's own ``run-study metrics``):
 
     nice -n 10 python benchmarks/chrono_m113/cases.py --driver /path/to/m113_driver --out RUNS_DIR
 
+``--drive workbench`` puts the workbench's drive law (the M113 file's engine power and sprocket torque
+limit) on Chrono's sprockets in place of its powertrain; ``--road-speeds D=10,15,20`` (repeatable)
+replaces the road family's classes and speeds.
+
 Writes ``RUNS_DIR/<family>/<run>/`` per run, ``RUNS_DIR/cases.json`` (every run's summary) and
 ``RUNS_DIR/cases.md`` (the tables, with wall time per simulated second of each run). A run already
 in its folder (``summary.json`` present) is read, not repeated.
@@ -31,7 +35,7 @@ if str(HERE) not in sys.path:
     sys.path.insert(0, str(HERE))
 
 from export_terrain import build_for_m113, terrain_from_block  # noqa: E402
-from run_chrono import ChronoRun, find_driver, run_chrono  # noqa: E402
+from run_chrono import ChronoRun, WorkbenchDrive, find_driver, run_chrono  # noqa: E402
 from study.shared.errors import EXIT_BAD_INPUT, EXIT_OK, InputError  # noqa: E402
 
 G = 9.80665
@@ -62,8 +66,10 @@ def crossing_limit_s(distance_m: float, speed_mps: float, run_up_m: float) -> fl
 class Cases:
     """Runs the families into ``out`` with ``driver``, caching each run's summary."""
 
-    def __init__(self, driver: Path, out: Path, step_s: float):
-        self.driver, self.out, self.step_s = driver, out, step_s
+    def __init__(self, driver: Path, out: Path, step_s: float, drive: WorkbenchDrive | None = None,
+                 road_speeds_kmh: dict[str, tuple] | None = None):
+        self.driver, self.out, self.step_s, self.drive = driver, out, step_s, drive
+        self.road_speeds_kmh = road_speeds_kmh or ROAD_SPEEDS_KMH
         self.summaries: dict[str, dict] = {}
 
     def run(self, key: str, run: ChronoRun) -> dict:
@@ -82,7 +88,7 @@ class Cases:
     # -- families -------------------------------------------------------------------------------------
     def flat(self) -> dict:
         spec = terrain_from_block({"type": "flat", "length_m": 200.0})
-        return self.run("flat/flat_10mps", ChronoRun(spec, 10.0, duration_s=10.0, settle_s=3.0))
+        return self.run("flat/flat_10mps", ChronoRun(spec, 10.0, duration_s=10.0, settle_s=3.0, drive=self.drive))
 
     def half_round(self) -> dict:
         table = {}
@@ -93,7 +99,7 @@ class Cases:
             rows = []
             for kmh in HALF_ROUND_SPEEDS_KMH:
                 s = self.run(f"half_round/h{height:.2f}_v{kmh}", ChronoRun(spec, kmh / 3.6, distance_m=end + PAST_OBSTACLE_M,
-                                                                          obstacle_end_m=end))
+                                                                          obstacle_end_m=end, drive=self.drive))
                 rows.append((kmh, s.get("metrics", {}).get("shock_peak_mps2"), s.get("wall_per_simulated_s"),
                              s.get("mean_speed_mps")))
             # the threshold on the speed each run held over the obstacle (Chrono's controller overshoots:
@@ -104,14 +110,14 @@ class Cases:
 
     def road(self) -> dict:
         table = {}
-        for road_class, speeds in ROAD_SPEEDS_KMH.items():
+        for road_class, speeds in self.road_speeds_kmh.items():
             rows = []
             for kmh in speeds:
                 length = math.ceil(kmh / 3.6 * 10.0 * 1.1 + 30.0)
                 spec = terrain_from_block({"type": "iso8608", "road_class": road_class, "waviness": 2.0, "seed": 1,
                                            "length_m": float(length), "lead_in_m": 15.0, "coherence": "isotropic",
                                            "track_gauge_m": M113_TRACK_GAUGE_M})
-                s = self.run(f"road/{road_class}_v{kmh}", ChronoRun(spec, kmh / 3.6, duration_s=10.0))
+                s = self.run(f"road/{road_class}_v{kmh:g}", ChronoRun(spec, kmh / 3.6, duration_s=10.0, drive=self.drive))
                 m = s.get("metrics", {})
                 rows.append((kmh, m.get("awz_mps2"), m.get("av_mps2"), m.get("absorbed_power_w"),
                              s.get("wall_per_simulated_s")))
@@ -128,7 +134,7 @@ class Cases:
             spec = terrain_from_block(block_of(size))
             end = build_for_m113(spec, apron_m=0.0).obstacle.end_m
             distance = OBSTACLE_POSITION_M + PAST_OBSTACLE_M
-            run = ChronoRun(spec, speed, distance_m=distance, obstacle_end_m=end)
+            run = ChronoRun(spec, speed, distance_m=distance, obstacle_end_m=end, drive=self.drive)
             run.max_time_s = crossing_limit_s(distance, speed, run.run_up())
             s = self.run(f"{family}/{family}_{size:.3f}", run)
             ok = bool(s.get("crossed", False)) and s["status"] != "failed"
@@ -153,6 +159,24 @@ class Cases:
         return self.bisect("gap", lambda w: {"type": "trench", "width_m": w, "depth_m": 2.0,
                                              "position_m": OBSTACLE_POSITION_M, "length_m": 40.0},
                            GAP_BRACKET_M, tolerance_m)
+
+
+def parse_road_speeds(items: list[str]) -> dict[str, tuple] | None:
+    """``["D=10,15,20", ...]`` as {"D": (10.0, 15.0, 20.0)}; None for none given; InputError on a bad item."""
+    if not items:
+        return None
+    table = {}
+    for item in items:
+        road_class, sep, speeds = item.partition("=")
+        try:
+            values = tuple(float(v) for v in speeds.split(","))
+        except ValueError:
+            values = ()
+        if not sep or road_class not in "ABCDEFGH" or len(road_class) != 1 or not values or min(values) <= 0:
+            raise InputError(f"--road-speeds: expected CLASS=KMH,KMH,... (an ISO 8608 class A-H, positive "
+                             f"speeds), not {item!r}")
+        table[road_class] = values
+    return table
 
 
 def first_crossing(rows, limit: float) -> float | None:
@@ -225,19 +249,25 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--only", default=",".join(FAMILIES), help=f"families, comma separated ({','.join(FAMILIES)})")
     parser.add_argument("--step-s", type=float, default=5e-4, help="integration step [s] (default 5e-4)")
     parser.add_argument("--tolerance-m", type=float, default=0.04, help="bisection tolerance [m] (default 0.04)")
+    parser.add_argument("--drive", choices=("chrono", "workbench"), default="chrono",
+                        help="Chrono's M113 powertrain (default) or the workbench's drive law on its sprockets")
+    parser.add_argument("--road-speeds", action="append", default=[], metavar="CLASS=KMH,KMH,...",
+                        help="road class and speeds [km/h] (repeatable; default C=20..60, D=10..40)")
     args = parser.parse_args(argv)
     families = [f.strip() for f in args.only.split(",") if f.strip()]
     unknown = [f for f in families if f not in FAMILIES]
     try:
         if unknown:
             raise InputError(f"--only: unknown families {', '.join(unknown)} (known: {', '.join(FAMILIES)})")
+        road_speeds = parse_road_speeds(args.road_speeds)
         driver = find_driver(args.driver)
+        drive = WorkbenchDrive.from_vehicle_file() if args.drive == "workbench" else None
     except InputError as exc:
         for problem in exc.problems:
             print(problem, file=sys.stderr)
         return EXIT_BAD_INPUT
     out = Path(args.out)
-    cases = Cases(driver, out, args.step_s)
+    cases = Cases(driver, out, args.step_s, drive, road_speeds)
     results = {}
     for family in families:
         if family == "flat":

@@ -23,6 +23,14 @@
 // instant the chassis centre of mass reaches x = X (the start of an evaluation window), not from the
 // start of driving: a vehicle that is slower or faster than its target still drives the whole window.
 //
+// The drive: --drive chrono (default) is Chrono's M113 powertrain (its engine, automatic transmission and
+// simple driveline). --drive workbench:P,T replaces the torque the driveline puts on each sprocket by the
+// workbench's drive law, so that the two engines' tracks can be compared under the same drive: each
+// sprocket gets throttle x T [N m], lowered together so that the driving power summed over both sprockets
+// stays within P [W], and the steering input lowers one side as Chrono's driveline does (factor 1 - |s| on
+// the inner side). Chrono's brakes act as before. P and T are the workbench vehicle file's engine_power_w
+// and max_sprocket_torque_nm.
+//
 // CSV columns (one row per sample, --sample-hz):
 //   time_s                       driving time [s]
 //   ax_mps2, ay_mps2, az_mps2    driver's seat point acceleration in the chassis frame, gravity
@@ -80,13 +88,16 @@ const char* USAGE =
     "                   [--step-s 5e-4] [--sample-hz 500] [--settle-s 1.0] [--start-x -20] [--start-z 0.6]\n"
     "                   [--max-time-s T] [--chassis-collision none|primitives] [--friction 0.9]\n"
     "                   [--terrain-young-pa 2e7] [--terrain-restitution 0.01] [--mesh-sweep-m 0] [--threads 1]\n"
-    "                   [--speed-gains KP,KI,KD] [--clock-from-com-x X] [--obstacle KIND:A,B[,C]] [--quiet]\n";
+    "                   [--speed-gains KP,KI,KD] [--clock-from-com-x X] [--obstacle KIND:A,B[,C]]\n"
+    "                   [--drive chrono|workbench:P_W,T_NM] [--quiet]\n";
 
 /// Run options, all in SI units.
 struct Options {
     std::string terrain;
     std::string obstacle_kind;      // --obstacle KIND:... on the flat patch; empty: none
     std::vector<double> obstacle;   // its numbers [m]
+    bool workbench_drive = false;   // --drive workbench:P,T
+    double drive_power_w = 0, drive_torque_nm = 0;
     std::string out;
     double speed_mps = -1;
     double distance_m = -1;
@@ -187,6 +198,22 @@ Options parse_options(int argc, char* argv[]) {
         if (!(o.obstacle[0] > 0) || (need == 3 && !(o.obstacle[2] > 0)))
             bad_input("--obstacle sizes must be positive: '" + obstacle + "'");
     }
+    std::string drive = "chrono";
+    take_text("--drive", drive);
+    if (drive.rfind("workbench:", 0) == 0) {
+        std::stringstream parts(drive.substr(10));
+        std::string part;
+        std::vector<double> values;
+        while (std::getline(parts, part, ','))
+            values.push_back(parse_number("--drive", part));
+        if (values.size() != 2 || values[0] <= 0 || values[1] <= 0)
+            bad_input("--drive workbench needs a positive power and torque P_W,T_NM, not '" + drive + "'");
+        o.workbench_drive = true;
+        o.drive_power_w = values[0];
+        o.drive_torque_nm = values[1];
+    } else if (drive != "chrono") {
+        bad_input("--drive must be chrono or workbench:P_W,T_NM, not '" + drive + "'");
+    }
     take("--friction", o.friction, true);
     take("--terrain-young-pa", o.terrain_young_pa, true);
     take("--terrain-restitution", o.terrain_restitution, true);
@@ -261,6 +288,23 @@ bool model_broken(ChTrackedVehicle& vehicle, const double lateral0[2]) {
         }
     }
     return false;
+}
+
+/// The workbench's drive law on the sprockets (see --drive): replaces the driveline's sprocket torques.
+void apply_workbench_drive(ChTrackedVehicle& vehicle, const DriverInputs& inputs, const Options& o) {
+    auto driveline = vehicle.GetDriveline();
+    const double omega[2] = {driveline->GetSprocketSpeed(LEFT), driveline->GetSprocketSpeed(RIGHT)};
+    const double s = inputs.m_steering;
+    const double factor[2] = {s > 0 ? 1 - s : 1.0, s < 0 ? 1 + s : 1.0};
+    double common = inputs.m_throttle * o.drive_torque_nm;
+    double power = 0;
+    for (int side = 0; side < 2; side++)
+        power += std::max(common * factor[side] * omega[side], 0.0);
+    if (power > o.drive_power_w)
+        common *= o.drive_power_w / power;
+    for (int side = 0; side < 2; side++)
+        vehicle.GetTrackAssembly(static_cast<VehicleSide>(side))->GetSprocket()->GetAxle()->SetAppliedLoad(
+            -common * factor[side]);
 }
 
 }  // namespace
@@ -359,7 +403,11 @@ int main(int argc, char* argv[]) {
         std::cout << "M113 (Chrono " << CHRONO_VERSION << "): mass " << vehicle.GetMass() << " kg, "
                   << vehicle.GetNumTrackShoes(LEFT) << "+" << vehicle.GetNumTrackShoes(RIGHT) << " shoes, step "
                   << o.step_s << " s, driver point (" << driver_point.x() << ", " << driver_point.y() << ", "
-                  << driver_point.z() << ") m in the chassis frame" << std::endl;
+                  << driver_point.z() << ") m in the chassis frame; drive "
+                  << (o.workbench_drive ? "workbench (" + std::to_string(o.drive_power_w) + " W, " +
+                                              std::to_string(o.drive_torque_nm) + " N m a sprocket)"
+                                        : std::string("Chrono's powertrain"))
+                  << std::endl;
 
     auto wall_start = std::chrono::steady_clock::now();
     double settle_wall_s = 0;
@@ -439,6 +487,8 @@ int main(int argc, char* argv[]) {
             driver.Synchronize(t);  // the controller's integrator starts with driving, not during settling
         terrain.Synchronize(t);
         m113.Synchronize(t, inputs);
+        if (o.workbench_drive)
+            apply_workbench_drive(vehicle, inputs, o);
         if (driving)
             driver.Advance(o.step_s);
         terrain.Advance(o.step_s);

@@ -43,7 +43,7 @@ for path in (str(ROOT), str(HERE)):
 from chrono_csv import crossing, read_driver_csv, road_window, static_state, window_figures, write_metrics_input  # noqa: E402
 from export_terrain import build_for_m113, parse_value, terrain_from_block, terrain_from_run_file, write_obj  # noqa: E402
 from study.cli import main as cli_main  # noqa: E402
-from study.config.loader import load_run_file  # noqa: E402
+from study.config.loader import load_run_file, load_vehicle  # noqa: E402
 from study.shared.errors import EXIT_BAD_INPUT, EXIT_OK, EXIT_RUNTIME, InputError, Problem  # noqa: E402
 
 DRIVER_ENV = "CHRONO_M113_DRIVER"
@@ -60,6 +60,12 @@ VEHICLE_LENGTH_M = 4.205 + 0.3
 #: above 3 m/s); v^2 / (2 x 0.4) + 5 m is 6.2, 14.6, 26.7, 43.6 m. A run-up too short shows as a speed
 #: error in summary.json.
 RUN_UP_ACCELERATION_MPS2 = 0.4
+#: The same with the workbench's drive on Chrono's sprockets (``WorkbenchDrive``) [m/s^2]: measured 0 to
+#: 2.7 m/s in 0.6 s (the 11 kN m torque limit), above that the 156 kW power limit (1.4 m/s^2 at 8 m/s
+#: less the tracks' resistance); 1.0 leaves a margin.
+WORKBENCH_DRIVE_RUN_UP_ACCELERATION_MPS2 = 1.0
+#: The workbench's M113 file, whose drive (engine power, sprocket torque limit) ``WorkbenchDrive`` reads.
+M113_VEHICLE_FILE = ROOT / "scenarios" / "vehicles" / "m113.yaml"
 #: A centre of mass this far below the lowest point of the ground [m] fell through it: the run failed
 #: (the driver's own check sees a shoe off its track or a non-finite state, not a vehicle below the mesh).
 FELL_THROUGH_M = 1.0
@@ -71,6 +77,26 @@ STANDARD_GRAVITY_MPS2 = 9.81  # Chrono::Vehicle's default gravity (ChSystem: (0,
 DRIVER_DONE, DRIVER_FAILED, DRIVER_BAD_INPUT, DRIVER_HELD = 0, 1, 2, 3
 
 
+@dataclass(frozen=True)
+class WorkbenchDrive:
+    """The workbench's drive law on Chrono's sprockets (the driver's ``--drive workbench:P,T``): each sprocket
+    throttle x ``max_sprocket_torque_nm``, both lowered together within ``engine_power_w`` of driving
+    power, in place of Chrono's engine, automatic transmission and driveline. So the two engines' tracks
+    can be compared under one drive (Chrono's powertrain gives 2.1-2.5 kN m a sprocket at 5 km/h, ours up
+    to 11 kN m)."""
+
+    engine_power_w: float
+    max_sprocket_torque_nm: float
+
+    @classmethod
+    def from_vehicle_file(cls, path: Path = M113_VEHICLE_FILE) -> "WorkbenchDrive":
+        drive = load_vehicle(path).drive
+        return cls(drive.engine_power_w, drive.max_sprocket_torque_nm)
+
+    def driver_args(self) -> list[str]:
+        return ["--drive", f"workbench:{self.engine_power_w:.9g},{self.max_sprocket_torque_nm:.9g}"]
+
+
 @dataclass
 class ChronoRun:
     """One run of the driver. ``terrain`` a workbench terrain spec; ``speed_mps`` target; exactly one of
@@ -80,7 +106,8 @@ class ChronoRun:
     "primitives" builds a flat road, a half-round, a wall or a trench (sharp edges) from Chrono's
     collision primitives (:func:`primitive_ground`) and any other road from the exported mesh, "mesh"
     the mesh always. On the mesh Chrono's M113 ran at 33 s of wall time per simulated second (7 on
-    primitives) and fell through the flat mesh 14 s into driving, at 8 m/s."""
+    primitives) and fell through the flat mesh 14 s into driving, at 8 m/s. ``drive`` None is Chrono's own
+    powertrain, a :class:`WorkbenchDrive` the workbench's drive law."""
 
     terrain: object
     speed_mps: float
@@ -96,13 +123,16 @@ class ChronoRun:
     extra_args: list[str] = field(default_factory=list)
     mesh_sweep_m: float = MESH_SWEEP_M
     ground: str = "primitives"
+    drive: WorkbenchDrive | None = None
 
     def run_up(self) -> float:
-        """Run-up length [m]: the given one, or the distance to reach the speed at
-        RUN_UP_ACCELERATION_MPS2 plus 5 m to settle the controller."""
+        """Run-up length [m]: the given one, or the distance to reach the speed at the drive's run-up
+        acceleration (RUN_UP_ACCELERATION_MPS2, WORKBENCH_DRIVE_RUN_UP_ACCELERATION_MPS2) plus 5 m to
+        settle the controller."""
         if self.run_up_m is not None:
             return self.run_up_m
-        return math.ceil(self.speed_mps ** 2 / (2 * RUN_UP_ACCELERATION_MPS2) + 5.0)
+        a = RUN_UP_ACCELERATION_MPS2 if self.drive is None else WORKBENCH_DRIVE_RUN_UP_ACCELERATION_MPS2
+        return math.ceil(self.speed_mps ** 2 / (2 * a) + 5.0)
 
 
 def find_driver(given: str | None) -> Path:
@@ -136,6 +166,8 @@ def driver_command(driver: Path, run: ChronoRun, obj: Path, csv_path: Path) -> l
         max_time_s = HELD_FACTOR * (run_up / run.speed_mps + run.duration_s) + 10.0
     if max_time_s is not None:
         command += ["--max-time-s", f"{max_time_s:.9g}"]
+    if run.drive is not None:
+        command += run.drive.driver_args()
     return command + list(run.extra_args)
 
 
@@ -262,7 +294,8 @@ def run_from_args(args: argparse.Namespace) -> ChronoRun:
         raise InputError(Problem("--distance-m", 0, 0, "distance_m", "give exactly one of --distance-m and --duration-s"))
     obstacle = build_for_m113(spec, apron_m=0.0).obstacle
     return ChronoRun(spec, speed_kmh / 3.6, distance_m, duration_s, rate, settle, args.step_s, args.run_up_m,
-                     args.max_time_s, args.chassis_collision, obstacle.end_m if obstacle is not None else None)
+                     args.max_time_s, args.chassis_collision, obstacle.end_m if obstacle is not None else None,
+                     drive=WorkbenchDrive.from_vehicle_file() if args.drive == "workbench" else None)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -284,6 +317,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--step-s", type=float, default=5e-4, help="integration step [s] (default 5e-4)")
     parser.add_argument("--chassis-collision", choices=("none", "primitives"), default="primitives",
                         help="hull belly contact with the ground (default primitives)")
+    parser.add_argument("--drive", choices=("chrono", "workbench"), default="chrono",
+                        help="Chrono's M113 powertrain (default) or the workbench's drive law with the power and "
+                        "torque limit of scenarios/vehicles/m113.yaml")
     args = parser.parse_args(argv)
     try:
         driver = find_driver(args.driver)

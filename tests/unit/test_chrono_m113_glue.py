@@ -17,7 +17,11 @@ from study.metrics.weighting import analog_response
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks" / "chrono_m113"))
 from chrono_csv import TRACK_REAR_BEHIND_REFERENCE_M, DriverRecord, crossing  # noqa: E402
 from export_terrain import build_for_m113, main as export_main, terrain_from_block, write_obj  # noqa: E402
-from run_chrono import REFERENCE_AHEAD_OF_COM_M, ChronoRun, primitive_ground, run_chrono  # noqa: E402
+from run_chrono import (M113_VEHICLE_FILE, REFERENCE_AHEAD_OF_COM_M, ChronoRun, WorkbenchDrive, driver_command,  # noqa: E402
+                        primitive_ground, run_chrono)
+
+from study.config.loader import load_vehicle  # noqa: E402
+from study.shared.errors import InputError  # noqa: E402
 
 
 def _read_obj(path: Path) -> tuple[np.ndarray, np.ndarray]:
@@ -170,3 +174,37 @@ def test_threshold_speed_is_interpolated_between_the_bracketing_runs():
     assert first_crossing(rows, 5.0) == 5                            # already reached at the lowest speed
     assert first_crossing(rows, 31.0) is None                        # never reached in the range
     assert first_crossing([(5, 10.0), (10, None)], 24.5) is None     # a failed run: no threshold claimed
+
+
+def test_the_workbench_drive_goes_to_chrono_with_the_m113_files_power_and_torque(tmp_path):
+    """``--drive workbench`` puts our drive law on Chrono's sprockets with the limits of our M113 file, so a
+    step or a gap compares the two tracks under one drive; without it Chrono's own powertrain drives."""
+    drive = load_vehicle(M113_VEHICLE_FILE).drive
+    spec = terrain_from_block({"type": "wall", "height_m": 0.5, "position_m": 7.0, "length_m": 40.0})
+    ours = driver_command(Path("m113_driver"), ChronoRun(spec, 5 / 3.6, distance_m=17.0,
+                                                         drive=WorkbenchDrive.from_vehicle_file()),
+                          tmp_path / "g.obj", tmp_path / "c.csv")
+    i = ours.index("--drive")
+    assert ours[i + 1] == f"workbench:{drive.engine_power_w:.9g},{drive.max_sprocket_torque_nm:.9g}"
+    chrono = driver_command(Path("m113_driver"), ChronoRun(spec, 5 / 3.6, distance_m=17.0),
+                            tmp_path / "g.obj", tmp_path / "c.csv")
+    assert "--drive" not in chrono
+
+
+def test_the_run_up_is_sized_by_the_drives_acceleration():
+    """From rest to the target speed at the drive's run-up acceleration plus 5 m: Chrono's powertrain
+    accelerates at about 0.4 m/s^2, the workbench's drive (11 kN m, 156 kW) at 1 m/s^2 or more."""
+    spec = terrain_from_block({"type": "flat", "length_m": 100.0})
+    v = 30 / 3.6
+    assert ChronoRun(spec, v, duration_s=10.0).run_up() == math.ceil(v ** 2 / 0.8 + 5.0)
+    assert ChronoRun(spec, v, duration_s=10.0, drive=WorkbenchDrive(1.56e5, 1.1e4)).run_up() == math.ceil(v ** 2 / 2 + 5.0)
+
+
+def test_road_speeds_are_read_class_by_class_and_bad_items_refused():
+    from cases import parse_road_speeds
+
+    assert parse_road_speeds([]) is None
+    assert parse_road_speeds(["D=10,15,20", "C=30"]) == {"D": (10.0, 15.0, 20.0), "C": (30.0,)}
+    for bad in ("D10,15", "Q=10", "D=", "D=10,-5", "D=ten"):
+        with pytest.raises(InputError, match="--road-speeds"):
+            parse_road_speeds([bad])
