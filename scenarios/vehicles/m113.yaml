@@ -30,6 +30,7 @@ hull:
                                  # only when asked, CollisionType PRIMITIVES; by default not at all)
   contact_sphere_spacing_m: 0.5  # [assumed] as the reference vehicle
   glacis_sphere_spacing_m: 0.1   # [assumed] as the reference vehicle: overlapping spheres, a closed plate
+  belly_row_spacing_m: 0.1       # [assumed] as the reference vehicle: overlapping rows along the belly, a closed belly
 suspension:
   torsion_bar_stiffness_nmprad: 2.5e4  # [published: Chrono M113_Suspension m_torsion_k]
   arm_length_m: 0.3176           # [derived] Chrono ARM_CHASSIS - ARM_WHEEL = (0.288, 0.134): sqrt(0.288^2 + 0.134^2)

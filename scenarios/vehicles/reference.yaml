@@ -21,6 +21,10 @@ hull:
   glacis_sphere_spacing_m: 0.1   # [assumed] overlapping spheres up the glacis: a wall edge meets a closed plate
                                  # (at 0.5 m it caught between two rows, 0.62 m apart: y5 moved 40 % with a
                                  # half-pitch shift of a 0.8 m wall)
+  belly_row_spacing_m: 0.1       # [assumed] rows of belly spheres overlapping along the hull, a closed
+                                 # belly: at 0.5 m a wall's edge met a row or passed between two by where the
+                                 # wall stood (0.8 m wall, 14.4 km/h: the belly on the wall's top at one position,
+                                 # not at half a shoe pitch further)
 suspension:
   torsion_bar_diameter_m: 0.058  # [assumed] paper's d (value lost)
   torsion_bar_length_m: 2.1      # [assumed] paper's L, about the hull width

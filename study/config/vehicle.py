@@ -67,6 +67,11 @@ class Hull(StrictModel):
         description="Spacing of the contact spheres up the lower glacis [m] (None: contact_sphere_spacing_m). "
         "At the sphere radius or below, the spheres overlap and an obstacle edge meets a closed plate instead of the "
         "gaps between sphere rows.")
+    belly_row_spacing_m: float | None = Field(
+        None, gt=0, le=MAX_DIMENSION_M,
+        description="Spacing of the rows of contact spheres along the belly [m] (None: contact_sphere_spacing_m; "
+        "across the belly the spacing stays contact_sphere_spacing_m). At the sphere radius or below, a wall's or a "
+        "trench's edge meets a closed belly wherever it lies along the hull, not only where a row happens to be.")
 
 
 class Suspension(StrictModel):

@@ -108,7 +108,11 @@ BUILT_IN_ASSUMPTIONS = (
      "the cap binds above about 22 kN on a pad (5 times its static load): in a strike that loads the pads "
      "beyond that (a wall's edge, the rear sprocket landing) the contacts dissipate less than their "
      "restitution says, and the cap halves with the step (h c / m < 2 is velocity Verlet's limit; at 1 each "
-     "a pad squeezed between a rim and a wall's edge chattered at half the step rate)"),
+     "a pad squeezed between a rim and a wall's edge chattered at half the step rate); a fixed pair (the bump "
+     "stops) is also held at 0.5 m_p / h of its bodies' free point mass m_p along its normal: the stop's damping "
+     "reaches it 2.2 mm into the stop (the arm's 106 kg at the stop: 158 kN s/m), so a wheel's strike on its stop "
+     "returns more than its restitution of 0.5 (at model 0.6.1 the stop went on and off at every step, up to "
+     "7.5 MN, at the 0.8 m wall)"),
     ("Obstacle run outcome", "completed only when the rear of the track is past the obstacle's last edge "
      "and the vehicle moves; bounced or rolled back 1 m, or not across at twice the nominal driving time "
      "plus the stuck time: not passed", "assumed",

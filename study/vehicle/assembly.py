@@ -32,8 +32,9 @@ JOINT_FRAME = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
 
 @dataclass
 class Body:
-    """One rigid body: Exudyn node, object and CoM marker numbers, ``mass_kg`` [kg]; ``ode2`` the first
-    ODE2 index of its node (position 0..2, rotation vector 3..5), set after assembly."""
+    """One rigid body: Exudyn node, object and CoM marker numbers, ``mass_kg`` [kg], principal
+    ``inertia_kgm2`` (3,) in its body frame [kg m^2]; ``ode2`` the first ODE2 index of its node
+    (position 0..2, rotation vector 3..5), set after assembly."""
 
     node: int
     body: int
@@ -41,6 +42,7 @@ class Body:
     position: np.ndarray
     rotation: np.ndarray
     mass_kg: float
+    inertia_kgm2: np.ndarray
     ode2: int = -1
 
 
@@ -127,7 +129,8 @@ class Assembly:
             referencePosition=list(map(float, position)), referenceRotationMatrix=rot,
             gravity=[0.0, 0.0, -GRAVITY_MPS2], returnDict=True)
         marker = self.mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=d["bodyNumber"], localPosition=[0.0, 0.0, 0.0]))
-        b = Body(d["nodeNumber"], d["bodyNumber"], marker, np.asarray(position, float), rot, float(mass))
+        b = Body(d["nodeNumber"], d["bodyNumber"], marker, np.asarray(position, float), rot, float(mass),
+                 np.asarray(inertia, float))
         self.bodies.append(b)
         return b
 

@@ -34,7 +34,11 @@ idler's crank on its hydraulic tensioner (:mod:`study.vehicle.idler`), the track
   paper's slip dependence mu(v) = mu_s exp(-c v), c = ``ground_friction_decay_spm``;
 - pin/tooth: linear, ``tooth_stiffness_npm``, e ``tooth_restitution``, no friction;
 - hull/ground: linear, ``hull_stiffness_npm``, e ``hull_restitution``, Coulomb ``hull_friction``;
-- bump stop: linear, ``bump_stop_stiffness_npm``, e ``bump_stop_restitution``;
+- bump stop: linear, ``bump_stop_stiffness_npm``, e ``bump_stop_restitution``; its damping is also held
+  at the explicit step's bound of the arm's free point mass at the stop (106 kg for the reference arm,
+  :func:`study.vehicle.contact_kernel.pair_contacts`): 158 kN s/m at h = 1/3000 s, reached 2.2 mm into
+  the stop, so a wheel's strike returns more than e (model 0.6.1's cap on the wheel and arm reduced to
+  the lever, 1,404 kg, was h c / m = 6.6 on that point mass: the stop went on and off at every step);
 - pins and horns on the ground (rare: an obstacle's edge): the pin sphere's own stiffness
   (2 ``tooth_stiffness_npm``) and restitution, the horn the pad's ground law;
 - the sprocket's teeth never touch the ground: a sprocket meets the ground only through the track

@@ -20,7 +20,9 @@ Contact candidates come from the vehicle's topology, not from a search:
   spheres on the rims' cylinders (exact cylinders, not facets), the guide horn on the discs' inner
   faces;
 - teeth: the pin-end spheres of the shoes near a sprocket against that sprocket's tooth spheres;
-- fixed pairs: the bump stops (arm sphere against hull sphere).
+- fixed pairs: the bump stops (arm sphere against hull sphere) and neighbouring shoes' pads; their
+  damping is also held at the explicit step's bound of the two bodies' free point mass along the
+  pair's normal (:func:`pair_contacts`).
 
 The normal law of every pair (:func:`law_force`) is Hunt and Crossley's, F = k d^n (1 + alpha d'),
 with d the penetration and d' its rate, its damping coefficient alpha k d^n at most the explicit
@@ -384,16 +386,35 @@ def wheel_contacts(f, stats, shoe_body, shoe_side, shoe_pads, shoe_horn, shoe_re
 
 
 @njit(cache=True, inline="always")
-def _sphere_pair_force(f, a, ax, ay, az, ra, b, bx, by, bz, rb, k, ex, al, m, de, cm, v_reg, pos, rot, vel, omega):
-    """Force of sphere b (on body b) on an overlapping sphere a (on body a), applied to both; the
-    contact point lies between the surfaces. Returns the normal force [N]. Branch-free: call it only
-    for spheres that overlap."""
+def _sphere_pair_geometry(ax, ay, az, ra, bx, by, bz, rb):
+    """Unit normal n from sphere b to an overlapping sphere a, the penetration depth [m] and the contact
+    point p, which lies between the surfaces: (nx, ny, nz, depth, px, py, pz)."""
     dx, dy, dz = ax - bx, ay - by, az - bz
     d = math.sqrt(dx * dx + dy * dy + dz * dz)
     nx, ny, nz = dx / d, dy / d, dz / d
     depth = ra + rb - d
     s = rb - 0.5 * depth
-    px, py, pz = bx + s * nx, by + s * ny, bz + s * nz
+    return nx, ny, nz, depth, bx + s * nx, by + s * ny, bz + s * nz
+
+
+@njit(cache=True, inline="always")
+def _inverse_point_mass(b, px, py, pz, nx, ny, nz, pos, rot, inv_mass, inv_inertia):
+    """1 / m_p [1/kg]: the inverse of body ``b``'s free mass at world point p along the unit normal n,
+    1 / m + u^T J^-1 u with u = R^T (r x n) the moment arm in the body frame and J the principal
+    inertia (``inv_inertia`` (B, 3) its inverse, ``inv_mass`` (B,) 1 / m)."""
+    rx, ry, rz = px - pos[b, 0], py - pos[b, 1], pz - pos[b, 2]
+    cx, cy, cz = ry * nz - rz * ny, rz * nx - rx * nz, rx * ny - ry * nx
+    ux = rot[b, 0, 0] * cx + rot[b, 1, 0] * cy + rot[b, 2, 0] * cz
+    uy = rot[b, 0, 1] * cx + rot[b, 1, 1] * cy + rot[b, 2, 1] * cz
+    uz = rot[b, 0, 2] * cx + rot[b, 1, 2] * cy + rot[b, 2, 2] * cz
+    return inv_mass[b] + inv_inertia[b, 0] * ux * ux + inv_inertia[b, 1] * uy * uy + inv_inertia[b, 2] * uz * uz
+
+
+@njit(cache=True, inline="always")
+def _sphere_pair_force(f, a, b, nx, ny, nz, depth, px, py, pz, k, ex, al, m, de, cm, v_reg, pos, rot, vel, omega):
+    """Force of sphere b (on body b) on an overlapping sphere a (on body a) along the unit normal n from
+    b to a, at penetration ``depth`` [m] and contact point p (:func:`_sphere_pair_geometry`), applied
+    to both. Returns the normal force [N]. Branch-free: call it only for spheres that overlap."""
     vax, vay, vaz = _point_velocity(a, px, py, pz, pos, vel, omega)
     vbx, vby, vbz = _point_velocity(b, px, py, pz, pos, vel, omega)
     fx, fy, fz, fn = law_force(k, ex, al, m, de, cm, v_reg, depth, nx, ny, nz, vax - vbx, vay - vby, vaz - vbz)
@@ -431,14 +452,19 @@ def tooth_contacts(f, stats, shoe_body, shoe_side, shoe_pins, shoe_reach, sprock
                     ddx, ddy, ddz = px - tx, py - ty, pz - tz
                     if ddx * ddx + ddy * ddy + ddz * ddz >= rr * rr:
                         continue
-                    stats[law] += _sphere_pair_force(f, sb, px, py, pz, rp, kb, tx, ty, tz, sphere_radius[t],
+                    nx, ny, nz, depth, cx, cy, cz = _sphere_pair_geometry(px, py, pz, rp, tx, ty, tz, sphere_radius[t])
+                    stats[law] += _sphere_pair_force(f, sb, kb, nx, ny, nz, depth, cx, cy, cz,
                                                      k, ex, al, m, de, cm, v_reg, pos, rot, vel, omega)
 
 
 @njit(cache=True)
 def pair_contacts(f, stats, pairs, pair_law, sphere_body, sphere_local, sphere_radius, laws, v_reg,
-                  pos, rot, vel, omega):
-    """Fixed sphere pairs (``pairs`` (P, 2) sphere indices: the bump stops)."""
+                  inv_mass, inv_inertia, cap_per_kg, pos, rot, vel, omega):
+    """Fixed sphere pairs (``pairs`` (P, 2) sphere indices: the bump stops, neighbouring pads). A pair's
+    damping is also held at ``cap_per_kg`` [N s/m per kg] times the pair's free point mass along its
+    normal (the two bodies' :func:`_inverse_point_mass` in series): a bump stop's sphere sits on a
+    swing arm whose free point mass there, its rotation about its own centre included, is a third of
+    the arm's mass, which no mass share sees (:func:`study.vehicle.contact.linear_laws`)."""
     for p in range(pairs.shape[0]):
         i, j = pairs[p, 0], pairs[p, 1]
         a, b = sphere_body[i], sphere_body[j]
@@ -449,7 +475,11 @@ def pair_contacts(f, stats, pairs, pair_law, sphere_body, sphere_local, sphere_r
         if dx * dx + dy * dy + dz * dz >= rr * rr:
             continue
         k, ex, al, m, de, cm = _law_row(laws, pair_law[p])
-        stats[pair_law[p]] += _sphere_pair_force(f, a, ax, ay, az, sphere_radius[i], b, bx, by, bz, sphere_radius[j],
+        nx, ny, nz, depth, px, py, pz = _sphere_pair_geometry(ax, ay, az, sphere_radius[i], bx, by, bz, sphere_radius[j])
+        inverse = (_inverse_point_mass(a, px, py, pz, nx, ny, nz, pos, rot, inv_mass, inv_inertia)
+                   + _inverse_point_mass(b, px, py, pz, nx, ny, nz, pos, rot, inv_mass, inv_inertia))
+        cm = min(cm, cap_per_kg / inverse)
+        stats[pair_law[p]] += _sphere_pair_force(f, a, b, nx, ny, nz, depth, px, py, pz,
                                                  k, ex, al, m, de, cm, v_reg, pos, rot, vel, omega)
 
 
@@ -460,11 +490,13 @@ def evaluate(q, qt, f, stats, ref_pos, ref_rot, pos, rot, vel, omega, buf, laws,
              shoe_body, shoe_side, shoe_pads, shoe_horn, shoe_pins, shoe_reach,
              rim_body, rim_side, rim_geom, pad_law, horn_law,
              sprocket_body, sprocket_side, sprocket_reach, tooth_first, tooth_count, tooth_law,
-             pairs, pair_law):
+             pairs, pair_law, inv_mass, inv_inertia, cap_per_kg):
     """Every contact force for the coordinates ``q``, ``qt`` into ``f`` (zeroed first); ``stats`` (L + W,)
     the summed normal force of each law [N], then each rim's vertical force from above its axle [N]
     (:func:`wheel_contacts`); ``active`` (4,) switches ground, wheels, teeth and fixed
-    pairs on (1) or off (0; only to measure what a family costs)."""
+    pairs on (1) or off (0; only to measure what a family costs); ``inv_mass`` (B,) [1/kg],
+    ``inv_inertia`` (B, 3) [1/(kg m^2)] and ``cap_per_kg`` [N s/(m kg)] bound the fixed pairs' damping
+    (:func:`pair_contacts`)."""
     f[:] = 0.0
     stats[:] = 0.0
     body_states(q, qt, ref_pos, ref_rot, pos, rot, vel, omega)
@@ -480,7 +512,7 @@ def evaluate(q, qt, f, stats, ref_pos, ref_rot, pos, rot, vel, omega, buf, laws,
                        pos, rot, vel, omega)
     if active[3]:
         pair_contacts(f, stats, pairs, pair_law, sphere_body, sphere_local, sphere_radius, laws, v_reg,
-                      pos, rot, vel, omega)
+                      inv_mass, inv_inertia, cap_per_kg, pos, rot, vel, omega)
 
 
 def empty_work(bodies: int) -> dict:

@@ -192,13 +192,15 @@ def static_trench_width(spec: VehicleSpec, geo: SideGeometry) -> float:
 def hull_contact_spheres(hull: Hull) -> np.ndarray:
     """Centres of the hull's contact spheres in the hull frame, (N, 3) [m] (radius
     ``hull.contact_sphere_radius_m``): a grid under the belly from the rear (``centre_x_m - length_m / 2``)
-    to the glacis foot, then a sloped row per lateral position up the lower glacis to the nose top at the
-    hull front (``centre_x_m + length_m / 2``; spacing ``glacis_sphere_spacing_m`` there)."""
+    to the glacis foot (rows ``belly_row_spacing_m`` apart), then a sloped row per lateral position up the
+    lower glacis to the nose top at the hull front (``centre_x_m + length_m / 2``; spacing
+    ``glacis_sphere_spacing_m`` there)."""
     r = hull.contact_sphere_radius_m
     half = 0.5 * hull.width_m - r
     ys = np.linspace(-half, half, max(2, int(round(2 * half / hull.contact_sphere_spacing_m)) + 1))
     x_rear, x_glacis = hull.centre_x_m - 0.5 * hull.length_m + r, hull.glacis_bottom_x_m
-    xs = np.linspace(x_rear, x_glacis, max(2, int(round((x_glacis - x_rear) / hull.contact_sphere_spacing_m)) + 1))
+    row_spacing = hull.belly_row_spacing_m or hull.contact_sphere_spacing_m
+    xs = np.linspace(x_rear, x_glacis, max(2, int(round((x_glacis - x_rear) / row_spacing)) + 1))
     start = np.array([x_glacis, hull.belly_z_m + r])
     end = np.array([hull.centre_x_m + 0.5 * hull.length_m - r, hull.nose_top_z_m])
     glacis_spacing = hull.glacis_sphere_spacing_m or hull.contact_sphere_spacing_m

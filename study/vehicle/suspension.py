@@ -34,14 +34,20 @@ def add_station(asm: Assembly, hull: Body, station: int, world, sign: float) -> 
 
 def _bump_stop(asm: Assembly, hull: Body, arm: Body, pivot: np.ndarray) -> None:
     """A sphere on the arm at ``bump_stop_lever_m`` from the pivot and one on the hull where it arrives
-    when the wheel has risen ``design_travel_m`` above its static position: a one-sided stiff spring."""
+    when the wheel has risen ``design_travel_m`` above its static position: a one-sided stiff spring.
+
+    Both spheres lie in the lateral plane of the arm's centre of mass, so the stop's force has no
+    moment about the arm's long axis: at the pivot's plane (0.165 m beside the centre of the reference
+    arm, model 0.6.1) it drove the arm's tilt in its bushings, the model's top mode, and the arm's free
+    point mass there was 33 kg, a third of its mass (:func:`study.vehicle.contact_kernel.pair_contacts`)."""
     su = asm.spec.suspension
     lever, stop_r = su.bump_stop_lever_m, su.bump_stop_radius_m
     a0 = math.radians(su.static_arm_angle_deg)
     beta = math.asin(math.sin(a0) - su.design_travel_m / su.arm_length_m)  # arm angle below horizontal at the stop
     u0 = np.array([-math.cos(a0), 0.0, -math.sin(a0)])
-    p_arm = pivot + lever * u0
-    p_stop = pivot + lever * np.array([-math.cos(beta), 0.0, -math.sin(beta)])
+    plane = pivot + np.array([0.0, arm.position[1] - pivot[1], 0.0])
+    p_arm = plane + lever * u0
+    p_stop = plane + lever * np.array([-math.cos(beta), 0.0, -math.sin(beta)])
     tangent = np.array([-math.sin(beta), 0.0, math.cos(beta)])
     asm.sphere(arm, p_arm - arm.position, stop_r, STOP)
     asm.sphere(hull, p_stop + 2.0 * stop_r * tangent - hull.position, stop_r, STOP, damped=True)

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from study.vehicle.contact import HORN, HULL, PAD, PIN, STOP, TOOTH, pair_laws
+from study.vehicle.contact import DAMPING_STEP_LIMIT, HORN, HULL, PAD, PIN, STOP, TOOTH, pair_laws
 from study.vehicle.exu import exu, items
 
 #: the kernel's law rows, in order (:func:`study.vehicle.contact.pair_laws` names)
@@ -132,6 +132,9 @@ class VehicleContact:
         neighbours = self._neighbour_pads(asm, index, spheres)
         a["pairs"] = np.concatenate([stops, neighbours]).astype(np.int64).reshape(-1, 2)
         a["pair_law"] = np.array([law["bump stop"]] * len(stops) + [law["pad/pad"]] * len(neighbours), np.int64)
+        a["inv_mass"] = np.array([1.0 / b.mass_kg for b in self.bodies], float)
+        a["inv_inertia"] = np.array([1.0 / np.asarray(b.inertia_kgm2, float) for b in self.bodies], float).reshape(-1, 3)
+        a["cap_per_kg"] = DAMPING_STEP_LIMIT / step_s
         self.arrays = a
         ref = np.array([asm.mbs.GetNodeParameter(b.node, "referenceCoordinates") for b in self.bodies], float)
         self.ref_pos, self.ref_rot = ref[:, :3].copy(), ref[:, 3:].copy()
@@ -206,7 +209,7 @@ class VehicleContact:
                 a["shoe_body"], a["shoe_side"], a["shoe_pads"], a["shoe_horn"], a["shoe_pins"], a["shoe_reach"],
                 a["rim_body"], a["rim_side"], a["rim_geom"], a["pad_law"], a["horn_law"],
                 a["sprocket_body"], a["sprocket_side"], a["sprocket_reach"], a["tooth_first"], a["tooth_count"],
-                a["tooth_law"], a["pairs"], a["pair_law"])
+                a["tooth_law"], a["pairs"], a["pair_law"], a["inv_mass"], a["inv_inertia"], a["cap_per_kg"])
 
     # -- every force evaluation -------------------------------------------------------------------------
     def _force(self, mbs, t, item, q, qt):

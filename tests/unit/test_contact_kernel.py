@@ -172,3 +172,63 @@ def test_rotation_vector_and_moments_in_the_body_frame():
     ck._apply(f, 0, 0.1, 0.2, 0.3, 1.0, -2.0, 0.5, pos, rot)
     assert f[:3] == pytest.approx([1.0, -2.0, 0.5])
     assert f[3:] == pytest.approx(R.T @ np.cross([0.1, 0.2, 0.3], [1.0, -2.0, 0.5]), abs=1e-12)
+
+
+def test_the_free_point_mass_is_what_an_impulse_at_the_point_sees():
+    """_inverse_point_mass against the impulse response of a free rigid body: an impulse P along n at
+    point p changes the point's normal velocity by P / m_p (dv = P / m, dw = J^-1 R^T (r x P n))."""
+    from scipy.spatial.transform import Rotation
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        mass, inertia = rng.uniform(5, 500), rng.uniform(0.1, 20, 3)
+        nu, centre, point = rng.normal(0, 1, 3), rng.normal(0, 1, 3), rng.normal(0, 1, 3)
+        n = rng.normal(0, 1, 3)
+        n /= np.linalg.norm(n)
+        pos, rot, vel, omega = np.zeros((1, 3)), np.zeros((1, 3, 3)), np.zeros((1, 3)), np.zeros((1, 3))
+        ck.body_states(np.zeros(6), np.zeros(6), centre[None], nu[None], pos, rot, vel, omega)
+        R = Rotation.from_rotvec(nu).as_matrix()
+        r = point - centre
+        dw_body = (R.T @ np.cross(r, n)) / inertia
+        dv_point = n / mass + np.cross(R @ dw_body, r)
+        inverse = ck._inverse_point_mass(0, *point, *n, pos, rot, np.array([1.0 / mass]), (1.0 / inertia)[None])
+        assert inverse == pytest.approx(float(dv_point @ n), rel=1e-12)
+    # through the centre of mass it is the mass itself
+    assert ck._inverse_point_mass(0, *centre, *n, pos, rot, np.array([0.01]), np.ones((1, 3))) == pytest.approx(0.01)
+
+
+def pair_damping_nspm(inv_mass, inv_inertia, offset_m, cap_per_kg, cmax):
+    """The damping coefficient [N s/m] pair_contacts applies to two spheres (radius 0.03 m, 1 mm deep)
+    on bodies 0 (its sphere ``offset_m`` (3,) from its centre) and 1 (a sphere at its centre), closing
+    along x: the force at 1 m/s closing minus the force at rest."""
+    laws = np.array([[5e7, 1.0, 1e3, 0.0, 0.0, cmax]])      # alpha large: the caps decide
+    local = np.array([offset_m, [0.0, 0.0, 0.0]], float)
+    ref = np.array([[0.0, 0.0, 0.0] - np.asarray(offset_m), [0.059, 0.0, 0.0]])
+    forces = []
+    for closing in (0.0, 1.0):
+        pos, rot, vel, omega = np.zeros((2, 3)), np.zeros((2, 3, 3)), np.zeros((2, 3)), np.zeros((2, 3))
+        qt = np.zeros(12)
+        qt[0] = closing    # body 0 moves towards body 1 (+x)
+        ck.body_states(np.zeros(12), qt, ref, np.zeros((2, 3)), pos, rot, vel, omega)
+        f, stats = np.zeros(12), np.zeros(1)
+        ck.pair_contacts(f, stats, np.array([[0, 1]]), np.array([0]), np.array([0, 1]), local, np.array([0.03, 0.03]),
+                         laws, 0.1, inv_mass, inv_inertia, cap_per_kg, pos, rot, vel, omega)
+        forces.append(stats[0])
+    return forces[1] - forces[0]
+
+
+def test_a_fixed_pair_is_damped_no_more_than_its_free_point_mass_allows():
+    """The bump stop's case: a sphere off a light body's centre (a swing arm's stop, 0.165 m beside its
+    centre of mass) has a free point mass far below the body's; the pair's damping stops at cap_per_kg
+    times that point mass (in series with the partner's), below the law's own cap."""
+    h = 1.0 / 3000.0
+    cap_per_kg = 0.5 / h
+    inv_mass = np.array([1.0 / 110.0, 1.0 / 40000.0])
+    inv_inertia = np.array([[1.0 / 1.56, 1.0 / 1.99, 1.0 / 2.85], [1e-5, 1e-5, 1e-5]])
+    on_axis = pair_damping_nspm(inv_mass, inv_inertia, [0.0, 0.0, 0.0], cap_per_kg, 1e12)
+    assert on_axis == pytest.approx(cap_per_kg / (inv_mass[0] + inv_mass[1]), rel=1e-9)
+    beside = pair_damping_nspm(inv_mass, inv_inertia, [0.0, 0.165, 0.0], cap_per_kg, 1e12)
+    point_mass = 1.0 / (inv_mass[0] + 0.165 ** 2 * inv_inertia[0, 2] + inv_mass[1])
+    assert beside == pytest.approx(cap_per_kg * point_mass, rel=1e-9)
+    assert point_mass < 0.5 * 110.0
+    # the law's own cap still holds where it is the lower
+    assert pair_damping_nspm(inv_mass, inv_inertia, [0.0, 0.165, 0.0], cap_per_kg, 1e4) == pytest.approx(1e4)

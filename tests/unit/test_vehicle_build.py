@@ -121,3 +121,31 @@ def test_a_run_of_track_lying_on_a_wheel_from_above_is_no_load_on_it(model):
     net, load = c.system_forces()[wheel.ode2 + 2], c.wheel_loads_z([wheel])[0]
     assert net < net_before - 1e3          # the shoe presses the wheel down by kN
     assert load == pytest.approx(load_before, rel=1e-9, abs=1e-6)
+
+
+def test_a_bump_stop_meets_its_arm_in_the_arms_own_plane(model):
+    """The bump stop's two spheres lie in the lateral plane of the arm's centre of mass, so the stop
+    pushes the arm about its pivot and not about its long axis: the arm's free point mass at the stop,
+    along the stop's normal (the arm's arc there), is its mass but for the small rotation about its own
+    centre (0.025 m along the arm: 106 of 110 kg); at the pivot's plane (0.165 m beside the centre,
+    model 0.6.1) it was 33 kg, and the stop's damping, held against 1,404 kg, went on and off at every step."""
+    from study.vehicle import contact_kernel as ck
+    from study.vehicle.contact import STOP
+    c, a = model.contact, model.contact.arrays
+    w = c.work
+    nb = len(c.bodies)
+    ck.body_states(np.zeros(6 * nb), np.zeros(6 * nb), c.ref_pos, c.ref_rot, w["pos"], w["rot"], w["vel"], w["omega"])
+    stops = [p for p, law in enumerate(a["pair_law"]) if c.law_names[law] == "bump stop"]
+    assert len(stops) == 2 * model.spec.road_wheels.count
+    arm_mass = model.spec.suspension.arm_mass_kg
+    for p in stops:
+        i, j = a["pairs"][p]
+        arm = a["sphere_body"][i]
+        assert model.contact.bodies[a["sphere_body"][j]] is model.hull
+        p_arm = w["pos"][arm] + w["rot"][arm] @ a["sphere_local"][i]
+        p_hull = w["pos"][a["sphere_body"][j]] + w["rot"][a["sphere_body"][j]] @ a["sphere_local"][j]
+        assert p_arm[1] == pytest.approx(w["pos"][arm][1], abs=1e-9) == pytest.approx(p_hull[1], abs=1e-9)
+        u = (p_arm - w["pos"][arm])[[0, 2]]
+        n = np.array([-u[1], 0.0, u[0]]) / np.linalg.norm(u)    # the arm's arc at the stop sphere
+        inverse = ck._inverse_point_mass(arm, *p_arm, *n, w["pos"], w["rot"], a["inv_mass"], a["inv_inertia"])
+        assert 0.95 * arm_mass < 1.0 / inverse < arm_mass

@@ -99,3 +99,25 @@ def test_the_papers_slip_law_constant_is_refused_where_it_cannot_act(tmp_path):
         else:
             with pytest.raises(InputError, match="ground_friction_decay_spm"):
                 load_run_scenario(run)
+
+def belly_dip_m(hull) -> float:
+    """How far a straight edge across the belly may reach up between the rows of belly spheres [m]: the
+    highest, over x from the rear row to the glacis foot, of the lowest sphere surface above x, measured
+    from the belly's plane (``belly_z_m``)."""
+    import numpy as np
+
+    centres, r = geometry.hull_contact_spheres(hull), hull.contact_sphere_radius_m
+    belly = centres[np.isclose(centres[:, 2], hull.belly_z_m + r)]
+    xs = np.linspace(belly[:, 0].min(), belly[:, 0].max(), 4001)
+    dx = np.abs(xs[:, None] - np.unique(belly[:, 0])[None, :])
+    bottom = np.where(dx < r, hull.belly_z_m + r - np.sqrt(np.clip(r * r - dx * dx, 0.0, None)), np.inf)
+    return float(bottom.min(axis=1).max() - hull.belly_z_m)
+
+
+def test_an_edge_across_the_belly_meets_it_wherever_it_lies(spec):
+    """The belly's rows overlap (``belly_row_spacing_m`` 0.1 m at radius 0.1 m): an edge under the belly
+    reaches at most 1.3 cm (r - sqrt(r^2 - (s/2)^2)) up between two rows; at 0.5 m spacing it met a row
+    or passed between two (0.3 m of open belly) by where the wall stood."""
+    hull = spec.hull
+    assert belly_dip_m(hull) == pytest.approx(0.1 - math.sqrt(0.1 ** 2 - 0.05 ** 2), abs=1e-3)
+    assert belly_dip_m(hull.model_copy(update={"belly_row_spacing_m": 0.5})) > 0.09
