@@ -52,16 +52,19 @@ class _Stop(Exception):
         self.outcome, self.reason = outcome, reason
 
 
-def simulate(scenario, progress: bool = False, log=None, settled_dir=None) -> RunResult:
+def simulate(scenario, progress: bool = False, log=None, settled_dir=None, observer=None) -> RunResult:
     """Simulate one :class:`~study.config.scenario.RunScenario`; never raises.
 
     ``progress``: show a tqdm bar over simulated time; ``log``: a ``logging.Logger`` or a callable
     taking one message string; None logs to the ``study.run.simulate`` logger. ``settled_dir``: a
     folder of settled states (:mod:`study.vehicle.settled`): the run starts driving from a stored
-    state of its key instead of settling, or stores the state it settled to.
+    state of its key instead of settling, or stores the state it settled to. ``observer``: a
+    diagnostic hook called as ``observer(t_drive_s, model)`` at the start of every driving step (the
+    state the step starts from; the contact forces of its last evaluation), which must not change the
+    model (benchmarks/stop_chatter.py records the bump stops with it).
     """
     wall0 = time.perf_counter()
-    run = _Run(scenario, progress, log, settled_dir)
+    run = _Run(scenario, progress, log, settled_dir, observer)
     try:
         run.execute()
     except _Stop as stop:
@@ -78,8 +81,9 @@ def simulate(scenario, progress: bool = False, log=None, settled_dir=None) -> Ru
 class _Run:
     """One run's state: the model, its probe and controller, the phase, the checks, the samples."""
 
-    def __init__(self, scenario, progress: bool, log, settled_dir=None):
+    def __init__(self, scenario, progress: bool, log, settled_dir=None, observer=None):
         self.sc, self.settled_dir, self.progress, self.log = scenario, settled_dir, progress, log
+        self.observer = observer
         self.h = float(scenario.solver.step_size_s)
         self.sample_every = max(1, int(math.floor(1.0 / (scenario.sample_rate_hz * self.h) + 1e-9)))  # never below the rate
         self.check_every = max(1, int(round(scenario.solver.check_interval_s / self.h)))
@@ -166,6 +170,8 @@ class _Run:
         lateral = float(pos[1] - self.y0) if driving else 0.0
         tl, tr = self.ctrl.update(ts, speed, dyaw, float(om[2]) if driving else 0.0, omegas, lateral)
         self.drive_torques(tl, tr)
+        if driving and self.observer is not None:
+            self.observer(self.t_drive, self.model)
         self.step += 1
         # the step about to be computed ends at the state the next call samples (or the phase's last state)
         self.settings.timeIntegration.explicit.computeEndOfStepAccelerations = (

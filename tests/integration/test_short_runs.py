@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from study.cli import main
@@ -44,3 +45,26 @@ def test_a_drive_of_one_sample_is_refused_before_the_model_is_built(tmp_path, ca
     err = capsys.readouterr().err
     assert "duration_s: a drive of 0.003 s, shorter than the 2 samples a run must record (0.004 s at 500 Hz)" in err
     assert not (tmp_path / "out" / "summary.json").exists()
+
+
+def test_an_observer_sees_every_driving_step_and_changes_nothing(tmp_path):
+    """simulate's diagnostic hook (benchmarks/stop_chatter.py records the bump stops with it): called
+    once at the start of each driving step with the drive time [s] and the model; the run's record is
+    the same with and without it."""
+    from study.config.loader import load_run_scenario
+    from study.run.simulate import simulate
+
+    run = tmp_path / "short.yaml"
+    run.write_text(RUN.replace("duration_s: 0.3", "duration_s: 0.05").replace("settle_s: 0.2", "settle_s: 0.1"))
+    sc = load_run_scenario(run)
+    seen = []
+    observed = simulate(sc, observer=lambda t, model: seen.append((t, float(model.contact.stats.sum()))))
+    plain = simulate(sc)
+    h = sc.solver.step_size_s
+    assert observed.outcome == plain.outcome == "completed"
+    assert len(seen) == round(0.05 / h)
+    assert [t for t, _ in seen] == pytest.approx([k * h for k in range(len(seen))], abs=1e-9)
+    assert all(total > 0 for _, total in seen)       # the contact forces of the last evaluation: the vehicle stands on them
+    assert observed.timeseries.keys() == plain.timeseries.keys()
+    for name in plain.timeseries:
+        assert np.array_equal(observed.timeseries[name], plain.timeseries[name]), name
