@@ -76,7 +76,14 @@ BUILT_IN_ASSUMPTIONS = (
      "the paper's 2.75 m trench fails at the front; the hull nose (assumed) decides the simulated trench "
      "and wall limits (model 0.3.0: 5 cm of glacis foot moved the trench limit from below 2.775 m to above "
      "2.95 m); model 0.4.0 at 6 km/h: trench [2.75, 2.78) m, wall [0.95, 1.00) m; model 0.6.0: trench "
-     "[2.886, 2.905) m, the 1.0 m wall climbed (benchmarks/RESULTS.md: the shift is not traced)"),
+     "[2.886, 2.905) m, the 1.0 m wall climbed (benchmarks/RESULTS.md: the shift is not traced); model 0.7.0: "
+     "trench [2.868, 2.905) m, wall [0.987, 1.016) m"),
+    ("Hull contact", "the hull meets the ground and obstacles through 0.1 m spheres: along the belly in rows 0.1 m "
+     "apart (0.45 m across), up the glacis every 0.1 m; steel on the ground, 5e7 N/m and a restitution of 0.3 each",
+     "assumed", "with rows 0.5 m apart (model 0.6.1) an obstacle's edge passed between two; with closed rows the "
+     "belly lands on a wall's top or edge wherever the wall stands: at 0.7-0.8 m walls y5 is then set by whether "
+     "the belly or road wheel 1's bump stop catches the hull's front first (the 0.8 m wall at 14.4 km/h: about "
+     "57 or 128-160 m/s² as the face moves by a quarter of a shoe pitch, benchmarks/RESULTS.md)"),
     ("Contact laws", "every pair F = k d^n (1 + alpha d'), clipped at zero (Hunt-Crossley: no pull at "
      "separation, and a coefficient of restitution e of an impact at speed v set by alpha v alone, whatever the "
      "mass it stops); alpha from each pair's e at 1 m/s (rubber pad and tyre 0.8 from the rubber's loss factor, "
