@@ -54,7 +54,7 @@ OBSTACLE_POSITION_M = 7.0
 PAST_OBSTACLE_M = 10.0
 #: Bisection brackets [m]: (surely crossed, surely not) before checking them.
 STEP_BRACKET_M = (0.3, 1.0)
-GAP_BRACKET_M = (1.0, 2.6)
+GAP_BRACKET_M = (1.0, 3.2)  # ours crosses 2.87 m (passability --verify): the bracket reaches past it
 FAMILIES = ("flat", "half_round", "road", "step", "gap")
 
 
