@@ -340,8 +340,10 @@ int main(int argc, char* argv[]) {
         terrain.AddPatch(ground_material, CSYSNORM, o.terrain, true, o.mesh_sweep_m, false);
     } else if (o.obstacle_kind == "trench") {
         const double w = o.obstacle[0], x = o.obstacle[1], depth = o.obstacle[2];
-        box(-half_length, x, 0.0, 1.0);
-        box(x + w, half_length, 0.0, 1.0);
+        // the banks reach down to the floor: 1 m thick banks left a slot between them and the floor of a
+        // 2 m deep trench, through which the M113 nosed under the far bank and fell out of the world
+        box(-half_length, x, 0.0, depth + 1.0);
+        box(x + w, half_length, 0.0, depth + 1.0);
         box(x - 0.5, x + w + 0.5, -depth, 1.0);  // the floor, under both edges
     } else {
         box(-half_length, half_length, 0.0, 1.0);
