@@ -24,4 +24,4 @@ __version__ = "0.1.0"
 
 #: Bumped whenever a change in the model or the evaluation changes results; part of every run's
 #: cache key, so cached runs from an older model are never reused.
-MODEL_VERSION = "0.7.0"
+MODEL_VERSION = "0.8.0"

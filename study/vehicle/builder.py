@@ -12,6 +12,8 @@ this module only wires them and adds the drive loads. Every joint is a stiff ``R
 bushing:
 
 - pins: between consecutive shoes, stiff in translation and tilt, a soft rubber spring about the pin;
+  the track's stretch moves the two bushing points apart (:class:`~study.vehicle.track.PinStretch`),
+  never the spring's offset, which would act without its torque;
 - axle bearings (wheel/arm, roller/hull, sprocket/hull): stiff except about the axle (viscous);
 - arm pivots (arm/hull): the torsion bar k = pi d^4 G / (32 L) with its preload (offset = the
   installation angle) and the rotary damper about the pivot axis;
@@ -43,7 +45,7 @@ from study.vehicle.idler import add_idler
 from study.vehicle.rollers import add_roller
 from study.vehicle.sprocket import add_sprocket
 from study.vehicle.suspension import add_station
-from study.vehicle.track import add_track, pin_offsets
+from study.vehicle.track import PinStretch, add_track
 
 __all__ = ["GRAVITY_MPS2", "Body", "Side", "VehicleModel", "build_vehicle"]
 
@@ -61,6 +63,7 @@ class Side:
     rollers: list[Body]
     shoes: list[Body]
     pins: list[int]
+    pin_stretch: list[PinStretch]
     tensioner: int
     sprocket_load: int
     hull_load: int
@@ -92,10 +95,11 @@ class VehicleModel:
     def set_pretension(self, fraction: float) -> None:
         """Stretch every track pin to ``fraction`` of the static track tension :attr:`pretension_n` [N]
         at the assembled state (0 after the build; settling raises it to 1)."""
-        offsets = pin_offsets(self.spec, self.geo, fraction * self.pretension_n)
+        stretch_m = fraction * self.pretension_n / self.spec.track.pin_stiffness_npm
         for side in self.sides:
-            for j, pin in enumerate(side.pins):
-                self.mbs.SetObjectParameter(pin, "offset", offsets[(j + 1) % len(offsets)].tolist())
+            for pin in side.pin_stretch:
+                for marker, local in zip(pin.markers, pin.local_positions(stretch_m)):
+                    self.mbs.SetMarkerParameter(marker, "localPosition", local.tolist())
 
 
 #: settling stretches the track pins to their static tension in this many equal steps ...
@@ -131,11 +135,12 @@ def _side(asm: Assembly, hull: Body, sign: float) -> Side:
     idler, tensioner = add_idler(asm, hull, world(geo.idler_x, asm.spec.idler.z_m))
     stations = [add_station(asm, hull, i, world, sign) for i in range(len(geo.wheels))]
     rollers = [add_roller(asm, hull, world(xr, zr)) for xr, zr in geo.rollers]
-    shoes, pins = add_track(asm, yc)
+    shoes, pins, pin_stretch = add_track(asm, yc)
     zero = [0.0, 0.0, 0.0]
     lsp = asm.mbs.AddLoad(items.LoadTorqueVector(markerNumber=sprocket.marker, loadVector=zero, bodyFixed=True))
     lhu = asm.mbs.AddLoad(items.LoadTorqueVector(markerNumber=hull.marker, loadVector=zero, bodyFixed=True))
-    return Side(yc, sprocket, idler, [w for w, _ in stations], [a for _, a in stations], rollers, shoes, pins, tensioner, lsp, lhu)
+    return Side(yc, sprocket, idler, [w for w, _ in stations], [a for _, a in stations], rollers, shoes, pins,
+                pin_stretch, tensioner, lsp, lhu)
 
 
 def build_vehicle(spec: VehicleSpec, ground, *, start_height_m: float = 0.0,

@@ -10,6 +10,8 @@ pads bear on the wheels jumps sprocket teeth in the first milliseconds (measured
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from study.vehicle import geometry
@@ -17,9 +19,30 @@ from study.vehicle.assembly import Assembly, Body, rot_y
 from study.vehicle.contact import HORN, PAD, PIN
 
 
-def add_track(asm: Assembly, yc: float) -> tuple[list[Body], list[int]]:
+@dataclass(frozen=True)
+class PinStretch:
+    """Where one pin's two bushing points sit as the track is pretensioned (pin j joins shoe j - 1 and
+    shoe j): ``markers`` (on shoe j - 1, on shoe j), their body-frame positions unstretched (2, 3) [m]
+    and each shoe's unit chord in its own frame (2, 3), pointing from its rear pin to its front pin.
+    At stretch s [m] the point on shoe j - 1 sits s / 2 back along its chord and the one on shoe j
+    s / 2 forward along its chord: the bushing, a zero-length isotropic spring between two points
+    fixed in the shoes, holds k s at the assembled state and stays conservative however the shoes
+    turn. (Model 0.7.0 held the stretch as the spring's offset in shoe j - 1's frame: a force with no
+    matching torque, which took 24 kW from the M113's tracks at 3 m/s; see the module docstring.)"""
+
+    markers: tuple[int, int]
+    base_local_m: np.ndarray
+    chord_local: np.ndarray
+
+    def local_positions(self, stretch_m: float) -> np.ndarray:
+        """The two bushing points' body-frame positions (2, 3) [m] at ``stretch_m``."""
+        return self.base_local_m + 0.5 * stretch_m * np.array([-1.0, 1.0])[:, None] * self.chord_local
+
+
+def add_track(asm: Assembly, yc: float) -> tuple[list[Body], list[int], list[PinStretch]]:
     """The shoes of one side (track centreline at hull-frame ``yc`` [m]) in loop order, pinned in a ring,
-    and the pins' connector numbers (their stretch is set by :meth:`~study.vehicle.builder.VehicleModel.set_pretension`)."""
+    the pins' connector numbers (connector i is pin i + 1) and where their bushing points go as the
+    track is stretched (:meth:`~study.vehicle.builder.VehicleModel.set_pretension`)."""
     t = asm.spec.track
     centres, angles = geometry.shoe_frames(asm.geo.pins)
     shoes = [asm.body(t.mass_kg, t.inertia_kgm2, asm.origin + np.array([cx, yc, cz]), rot_y(a))
@@ -29,24 +52,19 @@ def add_track(asm: Assembly, yc: float) -> tuple[list[Body], list[int]]:
     k6 = [t.pin_stiffness_npm] * 3 + [t.pin_tilt_stiffness_nmprad] * 2 + [t.pin_bend_stiffness_nmprad]
     d6 = [t.pin_damping_nspm] * 3 + [t.pin_tilt_damping_nmsprad] * 2 + [t.pin_bend_damping_nmsprad]
     pins = asm.geo.pins
-    connectors = []
+    n = len(shoes)
+    chords = np.roll(pins, -1, axis=0) - pins                        # shoe i's chord: pin i -> pin i + 1
+    chords = np.column_stack([chords[:, 0], np.zeros(n), chords[:, 1]]) / np.linalg.norm(chords, axis=1)[:, None]
+    connectors, stretches = [], []
     for i, shoe in enumerate(shoes):
-        j = (i + 1) % len(shoes)
-        connectors.append(asm.joint(shoe, shoes[j], asm.origin + np.array([pins[j, 0], yc, pins[j, 1]]), k6, d6))
-    return shoes, connectors
-
-
-def pin_offsets(spec, geo, tension_n: float) -> np.ndarray:
-    """The spring offsets (N, 6) of the pins (pin j joins shoe j - 1 and shoe j) that hold ``tension_n``
-    [N] at the assembled state: the spring is unstretched T / k back along the chord of shoe j - 1.
-    The joint frame is the hull's at the build (:data:`~study.vehicle.assembly.JOINT_FRAME`: x vertical,
-    y longitudinal, z the axle), so the chord (dx, dz) is (dz, dx, 0) there."""
-    pins = geo.pins
-    chord = (pins - np.roll(pins, 1, axis=0)) / spec.track.pitch_m   # shoe j-1's chord, ending at pin j
-    stretch = tension_n / spec.track.pin_stiffness_npm
-    out = np.zeros((len(pins), 6))
-    out[:, 0], out[:, 1] = -stretch * chord[:, 1], -stretch * chord[:, 0]
-    return out
+        j = (i + 1) % n
+        pin = asm.joint(shoe, shoes[j], asm.origin + np.array([pins[j, 0], yc, pins[j, 1]]), k6, d6)
+        markers = tuple(asm.mbs.GetObject(pin)["markerNumbers"])
+        base = np.array([asm.mbs.GetMarkerParameter(m, "localPosition") for m in markers], float)
+        chord_local = np.array([shoe.rotation.T @ chords[i], shoes[j].rotation.T @ chords[j]])
+        connectors.append(pin)
+        stretches.append(PinStretch(markers, base, chord_local))
+    return shoes, connectors, stretches
 
 
 def _shoe_spheres(asm: Assembly, shoe: Body) -> None:
