@@ -71,6 +71,11 @@ sprocket:
   tooth_tip_height_m: 0.05       # [assumed] as the reference vehicle: tall teeth keep the pins from riding over
   hub_clearance_m: 0.003         # [assumed] as the reference vehicle
   tooth_tip_radius_ratio: 0.8    # [assumed] as the reference vehicle
+  hub_friction: 0.0              # [derived] the hub rim seats the track where Chrono's gear profile seats the pins
+                                 # (M113_SprocketSinglePin: the shoes meet the sprocket by their pin cylinders only,
+                                 # nothing bears on their pads); our pin/tooth law has no friction, so neither has
+                                 # the seat. With the wheels' 0.4 the shoes' creep on the hub took 67 kW at 7.7 m/s
+                                 # (benchmarks/RESULTS.md, "Model 0.8.0")
 idler:
   radius_m: 0.255                # [published: Chrono M113_IdlerWheel m_wheel_radius]
   mass_kg: 35.76                 # [derived] Chrono's idler wheel 25.76 kg + its carrier 10 kg (one body here)

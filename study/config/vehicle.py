@@ -185,6 +185,13 @@ class Sprocket(StrictModel):
                                    description="Radial clearance of the hub rim under the shoe pads [m].")
     tooth_tip_radius_ratio: float = Field(
         0.8, gt=0, le=1, description="Radius of a tooth-tip sphere over the pitch-circle tooth sphere's [-].")
+    hub_friction: float | None = Field(
+        None, ge=0, le=MAX_FRICTION,
+        description="Coulomb coefficient of the shoe pads and guide horns on the hub rim [-]; omitted: the road "
+        "wheels' (contact.wheel_friction, contact.horn_friction). The hub seats the track where a real "
+        "sprocket's tooth roots seat its pins; under the track's changing tension the shoes creep on it, and "
+        "friction there turns that creep into heat (the compiled contact path only; GeneralContact keeps one "
+        "coefficient per material pair).")
 
 
 class Idler(DualWheel):

@@ -63,7 +63,8 @@ class Sphere:
 class RimPrimitive:
     """A dual-wheel rim declared by a subsystem: two discs about ``body``'s local y axis [m];
     ``segments`` its facets in the reference path's triangle mesh; ``face_depth_m`` the radial depth
-    of the discs' inner faces the guide horns run on."""
+    of the discs' inner faces the guide horns run on; ``friction`` the pads' and horns' Coulomb
+    coefficient on it [-] (None: the pad/wheel and horn/wheel laws' own)."""
 
     body: Body
     radius_m: float
@@ -71,6 +72,7 @@ class RimPrimitive:
     gap_m: float
     segments: int
     face_depth_m: float
+    friction: float | None = None
 
 
 @dataclass(frozen=True)
@@ -113,12 +115,12 @@ class Assembly:
         if family_of(material) in self.families:
             self.sphere_list.append(Sphere(body, tuple(map(float, local)), float(radius), material, damped))
 
-    def rim(self, body: Body, wheel, segments: int) -> None:
+    def rim(self, body: Body, wheel, segments: int, friction: float | None = None) -> None:
         """Declare a dual-wheel rim on ``body`` (axle = local y): its discs carry the pads, their inner
-        faces the guide horns."""
+        faces the guide horns; ``friction`` [-] replaces the laws' coefficient on this rim (None: keep)."""
         if family_of(RIM) in self.families:
             self.rim_list.append(RimPrimitive(body, wheel.radius_m, wheel.disc_width_m, wheel.gap_m, segments,
-                                              min(0.1, 0.8 * wheel.radius_m)))
+                                              min(0.1, 0.8 * wheel.radius_m), friction))
 
     def body(self, mass: float, inertia, position, rotation=None) -> Body:
         """A rigid body of ``mass`` [kg], principal ``inertia`` (3,) [kg m^2] at world ``position`` [m]."""

@@ -27,8 +27,11 @@ idler's crank on its hydraulic tensioner (:mod:`study.vehicle.idler`), the track
   point contact of the pad sphere on the rubber tyre; Johnson 1985, Contact Mechanics, 4.2), k such
   that the tangent stiffness at a pad's static share of a wheel's load (:func:`static_pad_load_n`) is
   ``wheel_stiffness_npm`` (:func:`hertz_coefficient`), e ``wheel_restitution``, Coulomb
-  ``wheel_friction``; the rims are exact cylinders (the reference path's 48 facets are not);
-- horn/wheel: linear, ``wheel_stiffness_npm``, e and friction of the rubber on the discs' faces;
+  ``wheel_friction`` (on the sprocket hub ``sprocket.hub_friction`` when the vehicle file gives it: the
+  hub seats the track where tooth roots seat the pins, and the shoes creep on it as the tension
+  changes round the sprocket); the rims are exact cylinders (the reference path's 48 facets are not);
+- horn/wheel: linear, ``wheel_stiffness_npm``, e and friction of the rubber on the discs' faces (on the
+  hub its ``hub_friction`` too);
 - pad/ground: n = ``ground_contact_exponent`` (1: the paper's linear track/pavement law),
   ``ground_stiffness_npm``, e ``ground_restitution``, friction the ground's own coefficient with the
   paper's slip dependence mu(v) = mu_s exp(-c v), c = ``ground_friction_decay_spm``;

@@ -336,15 +336,17 @@ def ground_contacts(f, stats, body_first, body_count, body_reach, sphere_local, 
 def wheel_contacts(f, stats, shoe_body, shoe_side, shoe_pads, shoe_horn, shoe_reach, rim_body, rim_side, rim_geom,
                    sphere_local, sphere_radius, pad_law, horn_law, laws, v_reg, pos, rot, vel, omega):
     """Pads and horns of every shoe on the rims of its side. ``shoe_pads`` (N, P) sphere indices
-    (-1 unused), ``shoe_horn`` (N,) (-1 none), ``rim_geom`` (W, 4): radius, half gap, disc width,
-    face depth [m]. ``stats[L + w]`` (L laws) sums the vertical force on rim w of its contacts above
+    (-1 unused), ``shoe_horn`` (N,) (-1 none), ``rim_geom`` (W, 6): radius, half gap, disc width,
+    face depth [m], the pads' and the horns' Coulomb coefficient on that rim [-] (in place of the
+    laws' own). ``stats[L + w]`` (L laws) sums the vertical force on rim w of its contacts above
     its axle [N] (a run of the track lying on the wheel from above: not a load the wheel carries)."""
     n_laws = laws.shape[0]
-    pk, pe, pa, pm, pd, pc = _law_row(laws, pad_law)
-    hk, he, ha, hm, hd, hc = _law_row(laws, horn_law)
+    pk, pe, pa, _, pd, pc = _law_row(laws, pad_law)     # friction: the rim's own (rim_geom)
+    hk, he, ha, _, hd, hc = _law_row(laws, horn_law)
     for w in range(rim_body.shape[0]):
         rb = rim_body[w]
         radius, half_gap, width, face_depth = rim_geom[w, 0], rim_geom[w, 1], rim_geom[w, 2], rim_geom[w, 3]
+        pad_mu, horn_mu = rim_geom[w, 4], rim_geom[w, 5]
         for s in range(shoe_body.shape[0]):
             if shoe_side[s] != rim_side[w]:
                 continue
@@ -363,14 +365,14 @@ def wheel_contacts(f, stats, shoe_body, shoe_side, shoe_pads, shoe_horn, shoe_re
                     depth, ux, uy, uz, sx, sy, sz = pad_on_rim(lx, ly, lz, sphere_radius[g], radius, half_gap, width)
                     if depth <= 0.0:
                         continue
-                    k, ex, al, m, de, cm = pk, pe, pa, pm, pd, pc
+                    k, ex, al, m, de, cm = pk, pe, pa, pad_mu, pd, pc
                     law = pad_law
                 else:
                     depth, side, face_y = horn_on_faces(lx, ly, lz, sphere_radius[g], radius, half_gap, face_depth)
                     if depth <= 0.0:
                         continue
                     ux, uy, uz, sx, sy, sz = 0.0, -side, 0.0, lx, face_y, lz
-                    k, ex, al, m, de, cm = hk, he, ha, hm, hd, hc
+                    k, ex, al, m, de, cm = hk, he, ha, horn_mu, hd, hc
                     law = horn_law
                 px, py, pz = _world(rb, sx, sy, sz, pos, rot)
                 nx, ny, nz = _world_vector(rb, ux, uy, uz, rot)

@@ -17,7 +17,8 @@ def add_sprocket(asm: Assembly, hull: Body, position) -> Body:
     sprocket = asm.body(sp.sprocket.mass_kg, disc_inertia(sp.sprocket.mass_kg, sp.sprocket_pitch_radius_m,
                                                            dual_width(sp.idler)), position)
     asm.bearing(hull, sprocket, sprocket.position, sp.drive.bearing_damping_nmsprad)
-    asm.rim(sprocket, Rim(asm.geo.hub_radius, sp.idler.disc_width_m, sp.idler.gap_m), RIM_SEGMENTS["hub"])
+    asm.rim(sprocket, Rim(asm.geo.hub_radius, sp.idler.disc_width_m, sp.idler.gap_m), RIM_SEGMENTS["hub"],
+            sp.sprocket.hub_friction)
     _teeth(asm, sprocket)
     return sprocket
 

@@ -29,6 +29,8 @@ GROUND_LAW = {PAD: "pad/ground", HORN: "horn/ground", PIN: "pin/ground", HULL: "
 #: length of the ground's bins [m]: the highest ground in each (a body above it skips the ground
 #: test) and the first station at or after its start (where a sphere's station scan begins)
 GROUND_BIN_M = 0.25
+#: columns of the kernel's rim table: radius, half gap, disc width, face depth [m], pad and horn friction [-]
+RIM_COLUMNS = 6
 #: the kernel's switches: ground, wheels, teeth, fixed pairs (all on; off only to measure their cost)
 ALL_ON = np.ones(4, dtype=np.int64)
 
@@ -109,8 +111,11 @@ class VehicleContact:
         self._rim_of = {id(r.body): w for w, r in enumerate(rims)}  # body id -> its rim
         a["rim_body"] = np.array([index[id(r.body)] for r in rims], np.int64)
         a["rim_side"] = np.array([self._side(r.body, asm) for r in rims], np.int64)
-        a["rim_geom"] = np.array([[r.radius_m, 0.5 * r.gap_m, r.disc_width_m, r.face_depth_m] for r in rims],
-                                 float).reshape(-1, 4)
+        pad_mu, horn_mu = self.laws["pad/wheel"].mu, self.laws["horn/wheel"].mu
+        a["rim_geom"] = np.array([[r.radius_m, 0.5 * r.gap_m, r.disc_width_m, r.face_depth_m,
+                                   pad_mu if r.friction is None else r.friction,
+                                   horn_mu if r.friction is None else r.friction] for r in rims],
+                                 float).reshape(-1, RIM_COLUMNS)
         a["pad_law"], a["horn_law"] = law["pad/wheel"], law["horn/wheel"]
         # sprockets: each sprocket's tooth spheres, declared together (contiguous in the sphere arrays)
         teeth = np.array([i for i, s in enumerate(spheres) if s.material == TOOTH], np.int64)

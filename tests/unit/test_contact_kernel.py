@@ -232,3 +232,29 @@ def test_a_fixed_pair_is_damped_no_more_than_its_free_point_mass_allows():
     assert point_mass < 0.5 * 110.0
     # the law's own cap still holds where it is the lower
     assert pair_damping_nspm(inv_mass, inv_inertia, [0.0, 0.165, 0.0], cap_per_kg, 1e4) == pytest.approx(1e4)
+
+
+def _pad_on_rim_force(rim_mu: float, slip_mps: float = 0.3) -> np.ndarray:
+    """The force on a pad sphere pressed 1 mm into the bottom of a dual rim's left disc (shoe body 0 at
+    the pad, rim body 1 at the axle), sliding forward at ``slip_mps``, with the rim's friction ``rim_mu``
+    (the rim pushes the pad down: fz < 0)."""
+    pos = np.array([[0.0, 0.058, -0.329], [0.0, 0.0, 0.0]])
+    rot = np.array([np.eye(3), np.eye(3)])
+    vel = np.array([[slip_mps, 0.0, 0.0], [0.0, 0.0, 0.0]])
+    omega = np.zeros((2, 3))
+    laws = np.array([[1e6, 1.0, 0.0, 0.9, 0.0, 1e9]] * 2)            # pad and horn laws: mu 0.9 of their own
+    rim_geom = np.array([[0.3, 0.0255, 0.065, 0.1, rim_mu, rim_mu]])
+    sphere_local = np.zeros((1, 3))
+    f, stats = np.zeros(12), np.zeros(2 + 1)
+    ck.wheel_contacts(f, stats, np.array([0]), np.array([0]), np.array([[0]]), np.array([-1]), np.array([0.1]),
+                      np.array([1]), np.array([0]), rim_geom, sphere_local, np.array([0.03]), 0, 1, laws, 0.01,
+                      pos, rot, vel, omega)
+    return f[:3]
+
+
+def test_a_rim_s_own_friction_replaces_the_law_s():
+    """A rim's friction (its rim table's columns 4-5: the sprocket hub's ``hub_friction``) is what the
+    pads slide against: none on a frictionless hub, mu fn against the slip on a rubber rim."""
+    free, rubber = _pad_on_rim_force(0.0), _pad_on_rim_force(0.4)
+    assert free[2] == pytest.approx(-1e6 * 1e-3) and free[0] == 0.0
+    assert rubber[2] == pytest.approx(free[2]) and rubber[0] == pytest.approx(0.4 * rubber[2])

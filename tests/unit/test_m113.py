@@ -94,6 +94,15 @@ def test_built_model_size(model, m113):
     assert sum(b.mass_kg for b in model.bodies) == pytest.approx(m113.total_mass_kg, rel=1e-12)
 
 
+def test_the_sprocket_hub_seats_the_track_without_friction(model):
+    """The M113's hub (its stand-in for the tooth roots) takes the pin/tooth law's zero friction; its road
+    wheels and idler keep the rubber's 0.4 for pads and horns."""
+    a = model.contact.arrays
+    sprockets = {int(b) for b in a["sprocket_body"]}
+    for body, geom in zip(a["rim_body"], a["rim_geom"]):
+        assert tuple(geom[4:]) == ((0.0, 0.0) if int(body) in sprockets else (0.4, 0.4))
+
+
 @pytest.mark.parametrize("path", [REFERENCE, M113], ids=["reference", "m113"])
 def test_each_tensioner_pushes_its_idler_away_from_the_sprocket(path):
     """One explicit step from the built state: the idler accelerates along hull x away from the sprocket
