@@ -120,6 +120,14 @@ BUILT_IN_ASSUMPTIONS = (
      "reaches it 2.2 mm into the stop (the arm's 106 kg at the stop: 158 kN s/m), so a wheel's strike on its stop "
      "returns more than its restitution of 0.5 (at model 0.6.1 the stop went on and off at every step, up to "
      "7.5 MN, at the 0.8 m wall)"),
+    ("Track pins and their pretension", "each pin a bushing between two points fixed in its shoes (stiff in "
+     "translation and tilt, free or sprung about the pin); the static track tension is set by moving the two "
+     "points apart by T / k along their shoes' chords while the vehicle settles; the sprocket hub seats the "
+     "track where tooth roots would, with the wheels' friction unless the vehicle file gives its own "
+     "(the M113: none, as Chrono's gear seats its pins)", "assumed",
+     "model 0.7.0 held the stretch as the spring's offset in one shoe's frame, a force without its torque that "
+     "took 24 kW from the M113's tracks at 3 m/s and about 5 kW from the reference vehicle's; with the wheels' "
+     "0.4 on its hub the M113's shoes creeping on it took 67 kW at 7.7 m/s (benchmarks/RESULTS.md, model 0.8.0)"),
     ("Obstacle run outcome", "completed only when the rear of the track is past the obstacle's last edge "
      "and the vehicle moves; bounced or rolled back 1 m, or not across at twice the nominal driving time "
      "plus the stuck time: not passed", "assumed",
