@@ -92,8 +92,9 @@ def test_the_pins_do_no_work_of_their_own(tmp_path):
     assert result.outcome == "completed", result.reason
     stored = ledger.last_energy_j - ledger.first_energy_j
     unexplained = ledger.work_j - stored - ledger.damped_j
-    # measured: model 0.7.0 9.0 kJ unexplained of 8.3 kJ of drive work; 0.8.0 -2.3 J of 3.6 kJ (the pins
-    # took 201 J: 99 J stored, 104 J damped). The bound, 2 % of the drive's work, leaves room for the
-    # rectangle rule at 3 kHz on the pins' 222 Hz axial mode and for the rotation output's small-angle energy.
-    assert ledger.drive_j > 2e3
+    # measured: model 0.7.0 9.0 kJ unexplained of 8.3 kJ of drive work; 0.8.0 (the M113's hub without
+    # friction) 0.7 J of 2.0 kJ (the pins took 328 J: 220 J stored, 107 J damped). The bound, 2 % of the
+    # drive's work, leaves room for the rectangle rule at 3 kHz on the pins' 222 Hz axial mode and for the
+    # rotation output's small-angle energy; the drive's work only has to show that the tracks are driven.
+    assert ledger.drive_j > 1e3
     assert abs(unexplained) < 0.02 * ledger.drive_j, (ledger.work_j, stored, ledger.damped_j, ledger.drive_j)
