@@ -16,7 +16,10 @@ are the workbench's own ``run-study metrics``):
 
 ``--drive workbench`` puts the workbench's drive law (the M113 file's engine power and sprocket torque
 limit) on Chrono's sprockets in place of its powertrain; ``--road-speeds D=10,15,20`` (repeatable)
-replaces the road family's classes and speeds.
+replaces the road family's classes and speeds; ``--road-ground`` chooses the road family's ground:
+``boxes`` (default), collision boxes following the road (``export_terrain.ground_boxes``), or ``mesh``,
+the exported triangle mesh (4-6 times slower). ``--steer-brake 1`` brakes the inner track when the path
+follower steers: without it the M113 drifted off the 6 m road sideways at 20 km/h, on either ground.
 
 Writes ``RUNS_DIR/<family>/<run>/`` per run, ``RUNS_DIR/cases.json`` (every run's summary) and
 ``RUNS_DIR/cases.md`` (the tables, with wall time per simulated second of each run). A run already
@@ -67,8 +70,9 @@ class Cases:
     """Runs the families into ``out`` with ``driver``, caching each run's summary."""
 
     def __init__(self, driver: Path, out: Path, step_s: float, drive: WorkbenchDrive | None = None,
-                 road_speeds_kmh: dict[str, tuple] | None = None):
+                 road_speeds_kmh: dict[str, tuple] | None = None, road_ground: str = "boxes", steer_brake: float = 0.0):
         self.driver, self.out, self.step_s, self.drive = driver, out, step_s, drive
+        self.road_ground, self.steer_brake = road_ground, steer_brake
         self.road_speeds_kmh = road_speeds_kmh or ROAD_SPEEDS_KMH
         self.summaries: dict[str, dict] = {}
 
@@ -117,7 +121,9 @@ class Cases:
                 spec = terrain_from_block({"type": "iso8608", "road_class": road_class, "waviness": 2.0, "seed": 1,
                                            "length_m": float(length), "lead_in_m": 15.0, "coherence": "isotropic",
                                            "track_gauge_m": M113_TRACK_GAUGE_M})
-                s = self.run(f"road/{road_class}_v{kmh:g}", ChronoRun(spec, kmh / 3.6, duration_s=10.0, drive=self.drive))
+                s = self.run(f"road/{road_class}_v{kmh:g}", ChronoRun(spec, kmh / 3.6, duration_s=10.0, drive=self.drive,
+                                                                              ground=self.road_ground,
+                                                                              steer_brake=self.steer_brake))
                 m = s.get("metrics", {})
                 rows.append((kmh, m.get("awz_mps2"), m.get("av_mps2"), m.get("absorbed_power_w"),
                              s.get("wall_per_simulated_s")))
@@ -251,6 +257,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--tolerance-m", type=float, default=0.04, help="bisection tolerance [m] (default 0.04)")
     parser.add_argument("--drive", choices=("chrono", "workbench"), default="chrono",
                         help="Chrono's M113 powertrain (default) or the workbench's drive law on its sprockets")
+    parser.add_argument("--road-ground", choices=("boxes", "mesh"), default="boxes",
+                        help="the road family's ground: collision boxes following the road (default) or the mesh")
+    parser.add_argument("--steer-brake", type=float, default=0.0,
+                        help="road family: brake the inner track by this x |steering| (the driver's --steer-brake; "
+                        "default 0: steering by the drive alone, which let the M113 drift off the road at 20 km/h)")
     parser.add_argument("--road-speeds", action="append", default=[], metavar="CLASS=KMH,KMH,...",
                         help="road class and speeds [km/h] (repeatable; default C=20..60, D=10..40)")
     args = parser.parse_args(argv)
@@ -267,7 +278,7 @@ def main(argv: list[str] | None = None) -> int:
             print(problem, file=sys.stderr)
         return EXIT_BAD_INPUT
     out = Path(args.out)
-    cases = Cases(driver, out, args.step_s, drive, road_speeds)
+    cases = Cases(driver, out, args.step_s, drive, road_speeds, args.road_ground, args.steer_brake)
     results = {}
     for family in families:
         if family == "flat":

@@ -10,6 +10,13 @@
 // of height H at x = X; trench:W,X,D a gap of width W and depth D whose near face is at x = X (the
 // workbench's terrain fields height_m / width_m, position_m, depth_m) [m].
 //
+// --terrain boxes:FILE builds any road from collision boxes instead of a mesh (4-6 times faster): all the boxes of FILE as collision shapes of one fixed body (as
+// RigidTerrain's tiled box patch puts its tiles on one body), in the terrain's collision family. FILE is
+// a CSV with the header x_m,y_m,z_m,length_m,width_m,thickness_m,pitch_rad,roll_rad and one box a row:
+// its centre in the world, its edge lengths along its own x, y, z axes and its orientation
+// Ry(pitch) Rx(roll) (pitch positive nose down, roll positive right side down, as the CSV's attitude);
+// the glue (export_terrain.py) writes it from the workbench's road, each box's top face on the road.
+//
 // Frames: Chrono's ISO vehicle frame, x forward, y left, z up, the same axes as the workbench's road
 // (x along the road, y to the left, z up); metres, seconds, newtons, radians.
 //
@@ -30,6 +37,12 @@
 // stays within P [W], and the steering input lowers one side as Chrono's driveline does (factor 1 - |s| on
 // the inner side). Chrono's brakes act as before. P and T are the workbench vehicle file's engine_power_w
 // and max_sprocket_torque_nm.
+//
+// --steer-brake B (default 0: none) also brakes the inner side's track by B x |steering| while driving (the
+// brake input of that side the larger of this and the driver's braking). Lowering the inner side's drive
+// alone steers with no more than the drive torque: at the low throttle of a constant-speed run (0.13-0.2 on
+// the class D road at 20 km/h) it could not hold the M113 on y = 0, which drifted off the 6 m wide road
+// sideways with the inner sprocket at zero torque.
 //
 // CSV columns (one row per sample, --sample-hz):
 //   time_s                       driving time [s]
@@ -84,19 +97,27 @@ constexpr int EXIT_BAD_INPUT = 2;
 constexpr int EXIT_HELD = 3;
 
 const char* USAGE =
-    "usage: m113_driver --terrain FILE.obj|flat --speed-mps V (--distance-m D | --duration-s T) --out FILE.csv\n"
+    "usage: m113_driver --terrain FILE.obj|flat|boxes:FILE.csv --speed-mps V (--distance-m D | --duration-s T) --out FILE.csv\n"
     "                   [--step-s 5e-4] [--sample-hz 500] [--settle-s 1.0] [--start-x -20] [--start-z 0.6]\n"
     "                   [--max-time-s T] [--chassis-collision none|primitives] [--friction 0.9]\n"
     "                   [--terrain-young-pa 2e7] [--terrain-restitution 0.01] [--mesh-sweep-m 0] [--threads 1]\n"
     "                   [--speed-gains KP,KI,KD] [--clock-from-com-x X] [--obstacle KIND:A,B[,C]]\n"
-    "                   [--drive chrono|workbench:P_W,T_NM] [--quiet]\n";
+    "                   [--drive chrono|workbench:P_W,T_NM] [--steer-brake 0] [--quiet]\n";
+
+/// One collision box of the ground (--terrain boxes:FILE): centre, edge lengths, orientation Ry(pitch) Rx(roll).
+struct GroundBox {
+    ChVector3d centre, lengths;
+    double pitch, roll;
+};
 
 /// Run options, all in SI units.
 struct Options {
     std::string terrain;
+    std::vector<GroundBox> ground_boxes;  // --terrain boxes:FILE; empty otherwise
     std::string obstacle_kind;      // --obstacle KIND:... on the flat patch; empty: none
     std::vector<double> obstacle;   // its numbers [m]
     bool workbench_drive = false;   // --drive workbench:P,T
+    double steer_brake = 0;         // --steer-brake B: inner-side braking B x |steering|
     double drive_power_w = 0, drive_torque_nm = 0;
     std::string out;
     double speed_mps = -1;
@@ -131,6 +152,34 @@ double parse_number(const std::string& name, const std::string& text) {
     if (text.empty() || *end != '\0' || !std::isfinite(value))
         bad_input(name + ": not a number: '" + text + "'");
     return value;
+}
+
+/// The boxes of a --terrain boxes:FILE CSV (see the header comment); bad_input on a malformed file.
+std::vector<GroundBox> read_ground_boxes(const std::string& path) {
+    std::ifstream in(path);
+    if (!in)
+        bad_input("--terrain boxes: cannot read " + path);
+    const std::string header = "x_m,y_m,z_m,length_m,width_m,thickness_m,pitch_rad,roll_rad";
+    std::string line;
+    if (!std::getline(in, line) || line.substr(0, header.size()) != header)
+        bad_input("--terrain boxes: " + path + " must start with the header " + header);
+    std::vector<GroundBox> boxes;
+    for (int row = 2; std::getline(in, line); row++) {
+        if (line.empty())
+            continue;
+        std::stringstream ss(line);
+        std::string part;
+        std::vector<double> v;
+        while (std::getline(ss, part, ','))
+            v.push_back(parse_number(path + " row " + std::to_string(row), part));
+        if (v.size() != 8 || !(v[3] > 0 && v[4] > 0 && v[5] > 0))
+            bad_input("--terrain boxes: " + path + " row " + std::to_string(row) +
+                      ": expected 8 numbers with positive lengths");
+        boxes.push_back({ChVector3d(v[0], v[1], v[2]), ChVector3d(v[3], v[4], v[5]), v[6], v[7]});
+    }
+    if (boxes.empty())
+        bad_input("--terrain boxes: " + path + " holds no box");
+    return boxes;
 }
 
 Options parse_options(int argc, char* argv[]) {
@@ -214,6 +263,9 @@ Options parse_options(int argc, char* argv[]) {
     } else if (drive != "chrono") {
         bad_input("--drive must be chrono or workbench:P_W,T_NM, not '" + drive + "'");
     }
+    take("--steer-brake", o.steer_brake, false);
+    if (o.steer_brake < 0 || o.steer_brake > 1)
+        bad_input("--steer-brake must be between 0 and 1");
     take("--friction", o.friction, true);
     take("--terrain-young-pa", o.terrain_young_pa, true);
     take("--terrain-restitution", o.terrain_restitution, true);
@@ -258,7 +310,9 @@ Options parse_options(int argc, char* argv[]) {
         bad_input("--sample-hz must divide the step rate 1/--step-s into whole steps");
     if (!o.obstacle_kind.empty() && o.terrain != "flat")
         bad_input("--obstacle needs --terrain flat");
-    if (o.terrain != "flat") {
+    if (o.terrain.rfind("boxes:", 0) == 0) {
+        o.ground_boxes = read_ground_boxes(o.terrain.substr(6));
+    } else if (o.terrain != "flat") {
         std::ifstream probe(o.terrain);
         if (!probe)
             bad_input("--terrain: cannot read " + o.terrain);
@@ -324,7 +378,7 @@ int main(int argc, char* argv[]) {
     ChSystem* sys = m113.GetSystem();
     sys->SetNumThreads(o.threads, o.threads, o.threads);
 
-    // The ground: rigid, flat (a box patch) or the exported mesh.
+    // The ground: rigid, flat (a box patch), the road's collision boxes or the exported mesh.
     auto ground_material = chrono_types::make_shared<ChContactMaterialSMC>();
     ground_material->SetFriction(static_cast<float>(o.friction));
     ground_material->SetRestitution(static_cast<float>(o.terrain_restitution));
@@ -336,7 +390,22 @@ int main(int argc, char* argv[]) {
         terrain.AddPatch(ground_material, ChCoordsys<>(ChVector3d(0.5 * (x0 + x1), 0, z), QUNIT), x1 - x0, road_width,
                          thickness, false, 1.0, false);
     };
-    if (o.terrain != "flat") {
+    std::shared_ptr<ChBody> box_ground;
+    if (!o.ground_boxes.empty()) {
+        // one fixed body holding every box, in RigidTerrain's collision family (14) with collisions inside it off
+        box_ground = chrono_types::make_shared<ChBody>();
+        box_ground->SetName("ground_boxes");
+        box_ground->SetFixed(true);
+        box_ground->EnableCollision(true);
+        for (const auto& b : o.ground_boxes)
+            box_ground->AddCollisionShape(
+                chrono_types::make_shared<ChCollisionShapeBox>(ground_material, b.lengths.x(), b.lengths.y(),
+                                                               b.lengths.z()),
+                ChFrame<>(b.centre, QuatFromAngleY(b.pitch) * QuatFromAngleX(b.roll)));
+        box_ground->GetCollisionModel()->SetFamily(14);
+        box_ground->GetCollisionModel()->DisallowCollisionsWith(14);
+        sys->AddBody(box_ground);
+    } else if (o.terrain != "flat") {
         terrain.AddPatch(ground_material, CSYSNORM, o.terrain, true, o.mesh_sweep_m, false);
     } else if (o.obstacle_kind == "trench") {
         const double w = o.obstacle[0], x = o.obstacle[1], depth = o.obstacle[2];
@@ -410,6 +479,8 @@ int main(int argc, char* argv[]) {
                                               std::to_string(o.drive_torque_nm) + " N m a sprocket)"
                                         : std::string("Chrono's powertrain"))
                   << std::endl;
+    if (!o.quiet && box_ground)
+        std::cout << "ground: " << o.ground_boxes.size() << " collision boxes on one fixed body" << std::endl;
 
     auto wall_start = std::chrono::steady_clock::now();
     double settle_wall_s = 0;
@@ -491,6 +562,12 @@ int main(int argc, char* argv[]) {
         m113.Synchronize(t, inputs);
         if (o.workbench_drive)
             apply_workbench_drive(vehicle, inputs, o);
+        if (driving && o.steer_brake > 0 && inputs.m_steering != 0) {
+            // the inner side: left on a left turn (steering positive), right on a right turn
+            const VehicleSide inner = inputs.m_steering > 0 ? LEFT : RIGHT;
+            vehicle.GetTrackAssembly(inner)->GetBrake()->Synchronize(
+                t, std::max(inputs.m_braking, o.steer_brake * std::abs(inputs.m_steering)));
+        }
         if (driving)
             driver.Advance(o.step_s);
         terrain.Advance(o.step_s);

@@ -6,7 +6,8 @@ Chrono::Vehicle build) is named by ``--driver PATH`` or the environment variable
 ``CHRONO_M113_DRIVER``. One run writes into ``--out DIR``:
 
 - ``ground.obj``: the road (``export_terrain.py``), with a flat apron behind x = 0 where the vehicle
-  settles and gets up to speed;
+  settles and gets up to speed; ``ground_boxes.csv``: the same road as collision boxes, when the run's
+  ground is the box ground (``--ground boxes``);
 - ``chrono.csv``: the driver's samples; ``driver.log``: its console output;
 - ``seat.csv``: the samples up to the end of the evaluation window (``chrono_csv.py``), the input of
   ``run-study metrics seat.csv --start-s <window start>``;
@@ -41,7 +42,8 @@ for path in (str(ROOT), str(HERE)):
         sys.path.insert(0, path)
 
 from chrono_csv import crossing, read_driver_csv, road_window, static_state, window_figures, write_metrics_input  # noqa: E402
-from export_terrain import build_for_m113, parse_value, terrain_from_block, terrain_from_run_file, write_obj  # noqa: E402
+from export_terrain import (build_for_m113, parse_value, terrain_from_block, terrain_from_run_file, write_boxes,  # noqa: E402
+                            write_obj)
 from study.cli import main as cli_main  # noqa: E402
 from study.config.loader import load_run_file, load_vehicle  # noqa: E402
 from study.shared.errors import EXIT_BAD_INPUT, EXIT_OK, EXIT_RUNTIME, InputError, Problem  # noqa: E402
@@ -104,10 +106,13 @@ class ChronoRun:
     the CoM starts behind x = 0 (None: sized from the speed); ``max_time_s`` driving-time limit of an
     obstacle run (None: none); ``obstacle_end_m`` where an obstacle ends (crossing check); ``ground``
     "primitives" builds a flat road, a half-round, a wall or a trench (sharp edges) from Chrono's
-    collision primitives (:func:`primitive_ground`) and any other road from the exported mesh, "mesh"
-    the mesh always. On the mesh Chrono's M113 ran at 33 s of wall time per simulated second (7 on
-    primitives) and fell through the flat mesh 14 s into driving, at 8 m/s. ``drive`` None is Chrono's own
-    powertrain, a :class:`WorkbenchDrive` the workbench's drive law."""
+    collision primitives (:func:`primitive_ground`) and any other road from the exported mesh, "boxes"
+    the same primitives and any other road from collision boxes following it
+    (``export_terrain.ground_boxes``), "mesh" the mesh always. On the mesh Chrono's M113 ran at 33 s of
+    wall time per simulated second (7 on primitives; the boxes 9) and fell through the flat mesh 14 s
+    into driving at 8 m/s; on the class D road at 20 km/h it drove off the mesh's side (the steering, not the
+    mesh: it did the same on the boxes; ``steer_brake``). ``drive`` None is Chrono's own powertrain, a
+    :class:`WorkbenchDrive` the workbench's drive law."""
 
     terrain: object
     speed_mps: float
@@ -124,6 +129,9 @@ class ChronoRun:
     mesh_sweep_m: float = MESH_SWEEP_M
     ground: str = "primitives"
     drive: WorkbenchDrive | None = None
+    #: the driver's --steer-brake: the inner track braked by this x |steering| (0: steering by the drive alone,
+    #: which let the M113 drift off the 6 m road sideways at 20 km/h on the class D road, on the mesh and the boxes)
+    steer_brake: float = 0.0
 
     def run_up(self) -> float:
         """Run-up length [m]: the given one, or the distance to reach the speed at the drive's run-up
@@ -146,16 +154,32 @@ def find_driver(given: str | None) -> Path:
     return path
 
 
+GROUNDS = ("primitives", "boxes", "mesh")
+#: The box ground's file in a run folder, beside ground.obj.
+BOXES_FILE = "ground_boxes.csv"
+
+
+def ground_args(run: ChronoRun, obj: Path) -> list[str]:
+    """The driver's ground arguments: the primitives where they stand for the road (unless the ground is
+    "mesh"), else the box file BOXES_FILE beside ``obj`` (ground "boxes") or the mesh ``obj``."""
+    ground = primitive_ground(run.terrain) if run.ground != "mesh" else None
+    if ground is not None:
+        return ground
+    if run.ground == "boxes":
+        return ["--terrain", f"boxes:{obj.with_name(BOXES_FILE)}"]
+    return ["--terrain", str(obj)]
+
+
 def driver_command(driver: Path, run: ChronoRun, obj: Path, csv_path: Path) -> list[str]:
-    """The driver's command line for ``run`` (the CoM starts ``run_up`` behind x = 0)."""
+    """The driver's command line for ``run`` (the CoM starts ``run_up`` behind x = 0); a box ground is
+    read from BOXES_FILE beside ``obj``."""
     run_up = run.run_up()
     start_x = -run_up + REFERENCE_AHEAD_OF_COM_M
     if run.distance_m is not None:
         end = ["--distance-m", f"{run_up + run.distance_m + 0.5:.9g}"]
     else:   # the duration counts from the CoM at x = 0, whatever speed the vehicle reaches on its run-up
         end = ["--duration-s", f"{run.duration_s + 1.0 / run.sample_rate_hz:.9g}", "--clock-from-com-x", "0"]
-    ground = primitive_ground(run.terrain) if run.ground == "primitives" else None
-    command = [str(driver), *(ground or ["--terrain", str(obj)]), "--speed-mps", f"{run.speed_mps:.9g}",
+    command = [str(driver), *ground_args(run, obj), "--speed-mps", f"{run.speed_mps:.9g}",
                *end, "--out", str(csv_path), "--step-s", f"{run.step_s:.9g}",
                "--sample-hz", f"{run.sample_rate_hz:.9g}", "--settle-s", f"{run.settle_s:.9g}",
                "--start-x", f"{start_x:.9g}", "--chassis-collision", run.chassis_collision,
@@ -168,6 +192,8 @@ def driver_command(driver: Path, run: ChronoRun, obj: Path, csv_path: Path) -> l
         command += ["--max-time-s", f"{max_time_s:.9g}"]
     if run.drive is not None:
         command += run.drive.driver_args()
+    if run.steer_brake > 0:
+        command += ["--steer-brake", f"{run.steer_brake:.9g}"]
     return command + list(run.extra_args)
 
 
@@ -220,11 +246,13 @@ def run_chrono(run: ChronoRun, out: Path, driver: Path) -> dict:
     """Run ``run`` into folder ``out``; returns (and writes) summary.json's content. The road, the driver's
     CSV and log stay in ``out`` whatever the outcome."""
     out.mkdir(parents=True, exist_ok=True)
-    if run.ground not in ("primitives", "mesh"):
-        raise InputError(Problem("<run>", 0, 0, "ground", f"'primitives' or 'mesh', not {run.ground!r}"))
+    if run.ground not in GROUNDS:
+        raise InputError(Problem("<run>", 0, 0, "ground", f"one of {', '.join(GROUNDS)}, not {run.ground!r}"))
     terrain = build_for_m113(run.terrain, apron_m=run.run_up() + VEHICLE_LENGTH_M + 5.0)
     obj = out / "ground.obj"
     write_obj(terrain, obj)
+    if run.ground == "boxes" and primitive_ground(run.terrain) is None:
+        write_boxes(terrain, out / BOXES_FILE)
     lowest_ground_z = float(terrain.mesh.points[:, 2].min())
     csv_path = out / "chrono.csv"
     command = driver_command(driver, run, obj, csv_path)
@@ -295,7 +323,8 @@ def run_from_args(args: argparse.Namespace) -> ChronoRun:
     obstacle = build_for_m113(spec, apron_m=0.0).obstacle
     return ChronoRun(spec, speed_kmh / 3.6, distance_m, duration_s, rate, settle, args.step_s, args.run_up_m,
                      args.max_time_s, args.chassis_collision, obstacle.end_m if obstacle is not None else None,
-                     drive=WorkbenchDrive.from_vehicle_file() if args.drive == "workbench" else None)
+                     drive=WorkbenchDrive.from_vehicle_file() if args.drive == "workbench" else None,
+                     ground=args.ground, steer_brake=args.steer_brake)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -317,6 +346,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--step-s", type=float, default=5e-4, help="integration step [s] (default 5e-4)")
     parser.add_argument("--chassis-collision", choices=("none", "primitives"), default="primitives",
                         help="hull belly contact with the ground (default primitives)")
+    parser.add_argument("--steer-brake", type=float, default=0.0,
+                        help="brake the inner track by this x |steering| (0 to 1; default 0, steering by the drive alone)")
+    parser.add_argument("--ground", choices=GROUNDS, default="primitives",
+                        help="primitives where they stand for the road, else the mesh (default); boxes: the same "
+                        "primitives, else collision boxes following the road; mesh: the mesh always")
     parser.add_argument("--drive", choices=("chrono", "workbench"), default="chrono",
                         help="Chrono's M113 powertrain (default) or the workbench's drive law with the power and "
                         "torque limit of scenarios/vehicles/m113.yaml")

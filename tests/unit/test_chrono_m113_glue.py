@@ -208,3 +208,134 @@ def test_road_speeds_are_read_class_by_class_and_bad_items_refused():
     for bad in ("D10,15", "Q=10", "D=", "D=10,-5", "D=ten"):
         with pytest.raises(InputError, match="--road-speeds"):
             parse_road_speeds([bad])
+
+
+# -- the box ground (export_terrain.ground_boxes, the driver's --terrain boxes:FILE) ----------------------------
+
+def _read_boxes(path: Path) -> np.ndarray:
+    from export_terrain import BOX_COLUMNS
+
+    assert path.read_text().splitlines()[0] == ",".join(BOX_COLUMNS)
+    return np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+
+
+def _box_tops(boxes: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """The ground the boxes make at (x, y): the highest top face over each point, NaN where none covers it.
+    Written from the driver's convention (centre, lengths along the box's axes, rotation Ry(pitch) Rx(roll)),
+    not from the writer's formulas."""
+    centre, length, width, thick = boxes[:, :3], boxes[:, 3], boxes[:, 4], boxes[:, 5]
+    p, r = boxes[:, 6], boxes[:, 7]
+    zeros, ones = np.zeros_like(p), np.ones_like(p)
+    ry = np.array([[np.cos(p), zeros, np.sin(p)], [zeros, ones, zeros], [-np.sin(p), zeros, np.cos(p)]])
+    rx = np.array([[ones, zeros, zeros], [zeros, np.cos(r), -np.sin(r)], [zeros, np.sin(r), np.cos(r)]])
+    rot = np.einsum("ijb,jkb->bik", ry, rx)                    # (B, 3, 3): columns the box's axes in the world
+    ex, ey, n = rot[:, :, 0], rot[:, :, 1], rot[:, :, 2]
+    top = centre + 0.5 * thick[:, None] * n
+    dx, dy = x[:, None] - top[None, :, 0], y[:, None] - top[None, :, 1]
+    z = top[None, :, 2] - (n[None, :, 0] * dx + n[None, :, 1] * dy) / n[None, :, 2]
+    dz = z - top[None, :, 2]
+    u = dx * ex[None, :, 0] + dy * ex[None, :, 1] + dz * ex[None, :, 2]
+    v = dx * ey[None, :, 0] + dy * ey[None, :, 1] + dz * ey[None, :, 2]
+    inside = (np.abs(u) <= 0.5 * length[None, :] + 1e-9) & (np.abs(v) <= 0.5 * width[None, :] + 1e-9)
+    return np.where(inside.any(axis=1), np.where(inside, z, -np.inf).max(axis=1), np.nan)
+
+
+def _class_d_road(length_m: float = 30.0):
+    return terrain_from_block({"type": "iso8608", "road_class": "D", "waviness": 2.0, "seed": 1, "length_m": length_m,
+                               "lead_in_m": 5.0, "coherence": "isotropic", "track_gauge_m": 2.159})
+
+
+def test_the_box_ground_holds_the_workbench_roads_height(tmp_path):
+    """Each box's top is the plane through the road's heights on its row's centre line at two stations
+    0.077 m apart (half the shoe pitch), tilted to the row's mean cross slope. Where the road is the same
+    across a row (outside the tracks) that is the road exactly, linear between stations as the mesh is;
+    where it varies across (between the tracks), the plane leaves the quad's twist, at most |change of
+    the cross slope between stations| x row width / 4; and at a crest a box's 1 mm end overlap stands
+    above its neighbour by 1 mm x the change of slope. So on the track centre lines (y = +-gauge/2, an
+    edge of an exact row) the ground is the road to within those, and anywhere across the road too."""
+    from export_terrain import BOX_OVERLAP_M, box_rows, write_boxes
+
+    terrain = build_for_m113(_class_d_road(), apron_m=5.0)
+    write_boxes(terrain, tmp_path / "boxes.csv")
+    boxes = _read_boxes(tmp_path / "boxes.csv")
+    rows = box_rows(terrain)
+    gauge = 2.159
+    assert rows[0][0] == -3.0 and rows[-1][1] == 3.0                        # the mesh's whole width
+    assert max(b - a for a, b in rows if -gauge / 2 < 0.5 * (a + b) < gauge / 2) <= 0.6 + 1e-12
+    profile_slope = np.diff(terrain.z_left_m) / np.diff(terrain.x_m)
+    cross = (terrain.z_left_m - terrain.z_right_m) / gauge
+    twist = np.abs(np.diff(cross)).max() * 0.6 / 4
+    crest = BOX_OVERLAP_M * np.abs(np.diff(profile_slope)).max()
+    tolerance = twist + crest + 1e-7
+    assert tolerance < 1.5e-3                                               # the road varies by +-7 cm
+
+    rng = np.random.default_rng(3)
+    x = np.concatenate([rng.uniform(0.0, terrain.length_m, 400), terrain.x_m[::5]])
+    for y_track in (-gauge / 2, gauge / 2):
+        ground = _box_tops(boxes, x, np.full_like(x, y_track))
+        road = terrain.height(x, y_track)
+        assert np.all(ground - road >= -(crest + 1e-7))       # the outer, exact row is there
+        assert np.all(ground - road <= tolerance)
+    y = rng.uniform(-3.0, 3.0, len(x))                        # anywhere across: the path follower wanders 1 m
+    assert np.nanmax(np.abs(_box_tops(boxes, x, y) - terrain.height(x, y))) <= tolerance
+    assert np.all(boxes[:, 5] == 0.5)                         # thick boxes: a shoe pad is 0.03 m
+
+
+def test_the_box_ground_covers_the_apron_and_past_the_roads_end(tmp_path):
+    """No gap anywhere from the back of the apron (where the vehicle settles) to 20 m past the road's end,
+    across the mesh's 6 m; the apron is level at the road's start height and is one box per row."""
+    from export_terrain import BOX_BEYOND_M, box_rows, write_boxes
+
+    terrain = build_for_m113(_class_d_road(20.0), apron_m=12.0)
+    write_boxes(terrain, tmp_path / "boxes.csv")
+    boxes = _read_boxes(tmp_path / "boxes.csv")
+    x, y = np.meshgrid(np.linspace(-12.0, terrain.length_m + BOX_BEYOND_M, 700), np.linspace(-3.0, 3.0, 13))
+    ground = _box_tops(boxes, x.ravel(), y.ravel())
+    assert not np.any(np.isnan(ground))
+    apron = x.ravel() < 0
+    np.testing.assert_allclose(ground[apron], terrain.height(0.0, y.ravel()[apron]), atol=1e-9)
+    past = x.ravel() > terrain.length_m
+    np.testing.assert_allclose(ground[past], terrain.height(terrain.length_m, y.ravel()[past]), atol=1e-6)
+    assert np.sum(boxes[:, 3] > 10.0) == 2 * len(box_rows(terrain))   # the apron and past the end: one box a row
+    outside = _box_tops(boxes, np.array([-12.5, terrain.length_m + BOX_BEYOND_M + 0.5]), np.zeros(2))
+    assert np.all(np.isnan(outside))                                  # and no further: the boxes end there
+
+
+def test_a_road_goes_to_the_driver_as_boxes_and_an_obstacle_stays_primitive(tmp_path, fake_driver):
+    """Ground "boxes": any road the primitives cannot stand for is the box file beside ground.obj (the driver's
+    --terrain boxes:FILE); flat ground and sharp obstacles stay primitives; "mesh" is the mesh always; a road
+    with vertical faces has no box ground."""
+    from export_terrain import ground_boxes
+
+    road = _class_d_road(20.0)
+    obj = tmp_path / "ground.obj"
+    args = driver_command(Path("m113_driver"), ChronoRun(road, 3.0, duration_s=5.0, ground="boxes"), obj,
+                          tmp_path / "c.csv")
+    assert args[args.index("--terrain") + 1] == f"boxes:{tmp_path / 'ground_boxes.csv'}"
+    mesh = driver_command(Path("m113_driver"), ChronoRun(road, 3.0, duration_s=5.0, ground="mesh"), obj, tmp_path / "c.csv")
+    assert mesh[mesh.index("--terrain") + 1] == str(obj)
+    flat = terrain_from_block({"type": "flat", "length_m": 40.0})
+    args = driver_command(Path("m113_driver"), ChronoRun(flat, 3.0, duration_s=5.0, ground="boxes"), obj, tmp_path / "c.csv")
+    assert args[args.index("--terrain") + 1] == "flat"
+    wall = terrain_from_block({"type": "wall", "height_m": 0.6, "position_m": 7.0, "edge_radius_m": 0.05,
+                               "length_m": 20.0})
+    with pytest.raises(InputError, match="vertical faces"):
+        ground_boxes(build_for_m113(wall, apron_m=5.0))
+
+    summary = run_chrono(ChronoRun(road, 3.0, duration_s=2.0, run_up_m=10.0, ground="boxes"), tmp_path / "run",
+                         fake_driver)
+    assert summary["status"] == "completed"
+    assert f"boxes:{tmp_path / 'run' / 'ground_boxes.csv'}" in summary["command"]
+    assert len(_read_boxes(tmp_path / "run" / "ground_boxes.csv")) > 0
+
+
+def test_the_steer_brake_goes_to_the_driver_only_when_asked(tmp_path):
+    """--steer-brake B brakes the inner track by B x |steering|: off by default (the earlier runs' steering by
+    the drive alone), given to the driver when set."""
+    road = _class_d_road(20.0)
+    plain = driver_command(Path("m113_driver"), ChronoRun(road, 5.0, duration_s=5.0, ground="boxes"), tmp_path / "g.obj",
+                           tmp_path / "c.csv")
+    assert "--steer-brake" not in plain
+    braked = driver_command(Path("m113_driver"), ChronoRun(road, 5.0, duration_s=5.0, ground="boxes", steer_brake=1.0),
+                            tmp_path / "g.obj", tmp_path / "c.csv")
+    assert braked[braked.index("--steer-brake") + 1] == "1"
