@@ -42,6 +42,10 @@ _LOG = logging.getLogger(__name__)
 #: pavement meshed beyond each track's outer edge [m]: room for the lateral drift of a run (up to
 #: 1.34 m measured on rough roads above 45 km/h with the steering-priority controller)
 PAVEMENT_MARGIN_M = 1.5
+#: the last part of settling over which the ground reaction is averaged [s]: at rest the track's pads and
+#: teeth still vibrate (the M113's ground reaction swings by +-3.5 % from step to step at 4 s while its hull
+#: stands still to 0.1 mm), so one instant's figure is a poor measure of the static load
+STATIC_WINDOW_S = 0.25
 
 
 class _Stop(Exception):
@@ -96,6 +100,7 @@ class _Run:
         self.model = self.probe = self.ctrl = self.terrain = self.ground_mesh = self.ctx = self.drive_torques = None
         self.bar, self.static = _Progress(), None
         self.watch: ObstacleWatch | None = None
+        self.ground_samples: list[float] = []   # ground reaction over weight, every step of STATIC_WINDOW_S
         self.phase, self.checks = "settle", []
         self.settings, self.n_steps, self.step, self.stop = None, 0, 0, None
         self.stats = {"max_penetration_m": 0.0, "max_shoe_lateral_offset_m": 0.0, "simulated_time_s": 0.0,
@@ -166,6 +171,8 @@ class _Run:
         speed = float(vel @ rot[:, 0])
         omegas = p.sprocket_omegas(rot, om)
         driving = self.phase == "drive"
+        if not driving and ts >= self.sc.settle_s - STATIC_WINDOW_S:
+            self.ground_samples.append(p.ground_reaction_over_weight())
         dyaw = math.remainder(yaw - self.yaw0, 2 * math.pi) if driving else 0.0
         lateral = float(pos[1] - self.y0) if driving else 0.0
         tl, tr = self.ctrl.update(ts, speed, dyaw, float(om[2]) if driving else 0.0, omegas, lateral)
@@ -214,6 +221,9 @@ class _Settle:
         from study.vehicle.builder import settle_pretension
         settle_pretension(r.model, r.solve, sc.settle_s)
         r.static = r.probe.static_state()
+        if r.ground_samples:
+            r.static["ground_reaction_mean_over_weight"] = float(np.mean(r.ground_samples))
+            r.static["ground_reaction_window_s"] = min(STATIC_WINDOW_S, float(sc.settle_s))
         if store is not None:
             c = r.ctrl
             store.save(key, r.model.mbs.systemData.GetODE2Coordinates(),
@@ -239,7 +249,9 @@ class _Settle:
     @staticmethod
     def _report(r: _Run) -> None:
         r.say(f"settled at t = {r.sc.settle_s:g} s: wheel loads / weight {r.static['wheel_load_sum_over_weight']:.4f}, "
-              f"ground reaction / weight {r.static['ground_reaction_over_weight']:.4f}")
+              f"ground reaction / weight {r.static['ground_reaction_over_weight']:.4f}"
+              + (f" (mean of the last {r.static['ground_reaction_window_s']:g} s "
+                 f"{r.static['ground_reaction_mean_over_weight']:.4f})" if "ground_reaction_mean_over_weight" in r.static else ""))
 
 
 class _Drive:

@@ -103,6 +103,11 @@ class Probe:
         """Compressive force of each side's tensioner cylinder [N]."""
         return [-float(self.mbs.GetObjectOutput(s.tensioner, OVT.ForceLocal)) for s in self.m.sides]
 
+    def ground_reaction_over_weight(self) -> float:
+        """The vertical contact force on all bodies over the vehicle's weight [-], of the last evaluation."""
+        f = self.m.contact.system_forces()
+        return float(sum(f[b.ode2 + 2] for b in self.m.bodies) / (self.m.spec.total_mass_kg * GRAVITY_MPS2))
+
     def static_state(self) -> dict:
         """Equilibrium figures (JSON-able): road-wheel loads [N] (left, right; front first), their sum
         and the total ground reaction over the vehicle weight [-], the vertical contact force on every
@@ -115,7 +120,6 @@ class Probe:
         loads = self.wheel_loads()
         f = m.contact.system_forces()
         weight = m.spec.total_mass_kg * GRAVITY_MPS2
-        ground = sum(f[b.ode2 + 2] for b in m.bodies)
         shoes = {b.body for side in m.sides for b in side.shoes}
         off_track = [b for b in m.bodies if b.body not in shoes]
         off_track_contact = sum(f[b.ode2 + 2] for b in off_track) / (sum(b.mass_kg for b in off_track) * GRAVITY_MPS2)
@@ -127,7 +131,7 @@ class Probe:
                 row.append(math.degrees(math.atan2(zp - d[2], xp - d[0])))
             angles.append(row)
         return {"wheel_loads_n": loads.tolist(), "wheel_load_sum_over_weight": float(loads.sum() / weight),
-                "ground_reaction_over_weight": float(ground / weight),
+                "ground_reaction_over_weight": self.ground_reaction_over_weight(),
                 "off_track_contact_over_weight": float(off_track_contact), "arm_angles_deg": angles,
                 "hull_height_m": float(pos[2]), "pitch_rad": self.angles(rot)[1], "weight_n": weight,
                 "track_tension_n": np.median(self.track_tensions(), axis=1).tolist(),

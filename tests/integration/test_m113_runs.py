@@ -14,9 +14,10 @@ from study.config.scenario import RunScenario
 from study.run.simulate import simulate
 
 M113 = Path(__file__).resolve().parents[2] / "scenarios" / "vehicles" / "m113.yaml"
-#: settling time [s] after which the ground reaction stays within 2 % of the weight (measured on model
-#: 0.5.0, ground friction 0.9: 0.979-1.023 from 3.3 s on, within 1.5 % from 3.8 s; 0.87 at 1 s, the
-#: settling hull still bouncing)
+#: settling time [s] after which the ground reaction's mean over 0.25 s stays within 0.5 % of the weight
+#: (model 0.8.0, ground friction 0.8: 0.25 s means 1.0059, 1.0010, 1.0028, 1.0032, 1.0016, 1.0024 from 2.5 s
+#: to 4 s; the hull still bouncing before 1.5 s). From step to step it swings by +-3.5 % at 4 s, the track's
+#: pads and teeth vibrating while the hull stands still to 0.1 mm: one instant is read within 4 %
 SETTLE_S = 4.0
 #: the M113's step [s]: its pins (3.5e7 N/m) and its sprocket under the track's tension need a quarter of
 #: the default (as scenarios/m113/ set it)
@@ -34,14 +35,17 @@ def settled():
 
 @pytest.mark.slow
 def test_static_loads_balance_the_weight(settled):
-    """The ground carries the weight within 2 % (the hull's bounce left after settling); the road-wheel
+    """The ground carries the weight: its mean over the settle's last 0.25 s within 2 % (one instant
+    within 4 %: the track's vibration at rest, see SETTLE_S); the road-wheel
     loads add the track's tension where it bends round the end wheels, so they sum to more than the
     weight (2.34 times at the 117 kN of the pretensioned track), the front wheel's most."""
     spec, run = settled
     assert run.outcome == "completed", run.reason
     st = run.summary["static"]
     assert run.summary["bodies"] == 151 and run.summary["coordinates"] == 906
-    assert st["ground_reaction_over_weight"] == pytest.approx(1.0, abs=0.02)
+    assert st["ground_reaction_mean_over_weight"] == pytest.approx(1.0, abs=0.02)
+    assert st["ground_reaction_window_s"] == 0.25
+    assert st["ground_reaction_over_weight"] == pytest.approx(1.0, abs=0.04)
     loads = np.asarray(st["wheel_loads_n"])
     assert loads.shape == (2, 5) and np.all(loads > 0)
     np.testing.assert_allclose(loads[0], loads[1], rtol=1e-6)  # the right side mirrors the left
