@@ -76,8 +76,11 @@ BUILT_IN_ASSUMPTIONS = (
      "the paper's 2.75 m trench fails at the front; the hull nose (assumed) decides the simulated trench "
      "and wall limits (model 0.3.0: 5 cm of glacis foot moved the trench limit from below 2.775 m to above "
      "2.95 m); model 0.4.0 at 6 km/h: trench [2.75, 2.78) m, wall [0.95, 1.00) m; model 0.6.0: trench "
-     "[2.886, 2.905) m, the 1.0 m wall climbed (benchmarks/RESULTS.md: the shift is not traced); model 0.7.0: "
-     "trench [2.868, 2.905) m, wall [0.987, 1.016) m"),
+     "[2.886, 2.905) m, the 1.0 m wall climbed; model 0.7.0: trench [2.868, 2.905) m, wall [0.987, 1.016) m; "
+     "model 0.8.0: trench [2.868, 2.905) m, wall [1.016, 1.045) m. The trench's shift since 0.5.0 is the track's "
+     "tension: 0.5.0 closed its chain unstretched (3.8-4.2 kN static), 0.6.0 stretches the pins to the tensioner's "
+     "27-30 kN, the taut track holds the front wheels up and the idler meets the far wall above its edge; the 2.78 m "
+     "trench flips between 8.7 and 14.4 kN (benchmarks/RESULTS.md, model 0.8.0)"),
     ("Hull contact", "the hull meets the ground and obstacles through 0.1 m spheres: along the belly in rows 0.1 m "
      "apart (0.45 m across), up the glacis every 0.1 m; steel on the ground, 5e7 N/m and a restitution of 0.3 each",
      "assumed", "with rows 0.5 m apart (model 0.6.1) an obstacle's edge passed between two; with closed rows the "
