@@ -28,7 +28,7 @@ import os
 import threading
 import time
 from collections import deque
-from concurrent.futures import FIRST_COMPLETED, BrokenExecutor, Executor, Future, ProcessPoolExecutor, wait
+from concurrent.futures import BrokenExecutor, Executor, Future, ProcessPoolExecutor
 from dataclasses import dataclass
 from multiprocessing import get_context
 from typing import Any, Callable, Iterable
@@ -252,10 +252,10 @@ def run_tasks(backend: Backend, tasks: Iterable[Task],
             else:
                 while queue and (backend.max_in_flight is None or len(in_flight) < backend.max_in_flight):
                     executor = _submit(backend, executor, in_flight, queue.popleft())
-            done, _ = wait(in_flight, return_when=FIRST_COMPLETED)
+            done = _first_done(in_flight)
             broken = any(_broke(f) for f in done)
             if broken:
-                done = wait(in_flight).done  # a broken pool ends every task in flight
+                done = _first_done(in_flight, every=True)  # a broken pool ends every task in flight
             for future in done:
                 task = in_flight.pop(future)
                 if _broke(future) and task is not alone:
@@ -270,6 +270,23 @@ def run_tasks(backend: Backend, tasks: Iterable[Task],
         interrupted = False
     finally:
         backend.close(executor, interrupted)
+
+
+#: how often the driver looks for finished tasks [s]
+POLL_S = 0.05
+
+
+def _first_done(futures, every: bool = False) -> set:
+    """The finished ones of ``futures``, once at least one (``every``: all) has finished. Polled with
+    sleeps, not concurrent.futures.wait: a KeyboardInterrupt that lands inside wait()'s Event.wait can
+    leave that event's lock held, and the process pool's manager thread then blocks for ever setting it
+    (seen once in CI: the driver alive 14 minutes after its SIGINT, the manager thread in
+    terminate_broken -> set_exception -> Event.set, the main thread joining it at exit)."""
+    while True:
+        done = {f for f in futures if f.done()}
+        if done and (not every or len(done) == len(futures)):
+            return done
+        time.sleep(POLL_S)
 
 
 def _submit(backend: Backend, executor: Executor, in_flight: dict, task: Task) -> Executor:
